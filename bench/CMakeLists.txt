@@ -1,0 +1,1 @@
+# The Google Benchmark suite (raypack_bench).

@@ -1,0 +1,49 @@
+# The raypack library: every ISA path in one library, chosen at run time.
+
+# xsimd 8.1's exported target links a library `xtl` that Debian does not ship;
+# an empty interface target satisfies it (see shared FACTS).
+if(NOT TARGET xtl)
+  add_library(xtl INTERFACE IMPORTED)
+endif()
+find_package(xsimd 8 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(raypack
+  src/scene.cpp
+  src/render.cpp
+  src/stream.cpp
+  src/dispatch.cpp
+  src/raypack.cpp
+  src/isa/scalar.cpp
+  src/isa/avx2.cpp
+  src/isa/avx512.cpp)
+add_library(raypack::raypack ALIAS raypack)
+target_include_directories(raypack
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_features(raypack PUBLIC cxx_std_17)
+target_compile_options(raypack PRIVATE -Wall -Wextra)
+# xsimd is a private, header-only dependency: public headers expose no xsimd type.
+target_include_directories(raypack SYSTEM PRIVATE ${xsimd_INCLUDE_DIRS})
+target_link_libraries(raypack PRIVATE Threads::Threads)
+target_compile_definitions(raypack PRIVATE RAYPACK_VERSION="${PROJECT_VERSION}")
+
+# Every unit: no FMA contraction, so all paths compute the same float
+# operations in the same order and give bit-identical results (tested).
+# Never -ffast-math: the kernels rely on NaN and infinity comparisons.
+target_compile_options(raypack PRIVATE -ffp-contract=off -fno-fast-math)
+
+# Each ISA unit gets its own flags and its own namespace (RAYPACK_ISA), so
+# the linker can never merge an AVX copy of a helper into the scalar path.
+# They are optimised even in Debug builds.
+set(_isa_common -O3 -fno-trapping-math)
+set_source_files_properties(src/isa/scalar.cpp PROPERTIES
+  COMPILE_OPTIONS "${_isa_common}" COMPILE_DEFINITIONS "RAYPACK_ISA=isa_scalar")
+set_source_files_properties(src/isa/avx2.cpp PROPERTIES
+  COMPILE_OPTIONS "${_isa_common};-mavx2;-mfma"
+  COMPILE_DEFINITIONS "RAYPACK_ISA=isa_avx2")
+set_source_files_properties(src/isa/avx512.cpp PROPERTIES
+  # -Wno-maybe-uninitialized: g++ 12 warns inside its own _mm512_undefined_ps
+  # (avx512fintrin.h), not in raypack code.
+  COMPILE_OPTIONS "${_isa_common};-mavx2;-mfma;-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw;-mavx512vl;-Wno-maybe-uninitialized;-Wno-uninitialized"
+  COMPILE_DEFINITIONS "RAYPACK_ISA=isa_avx512")

@@ -1,0 +1,55 @@
+// Fills an IsaKernels table with the kernel templates instantiated for one
+// lane type. Included once by each ISA unit, inside its own RAYPACK_ISA namespace.
+#pragma once
+
+#include "../methods/geometric.hpp"
+#include "../methods/naive.hpp"
+#include "../methods/precise.hpp"
+#include "../methods/stable.hpp"
+#include "../render_tile.hpp"
+#include "../stream_kernels.hpp"
+#include "kernels.hpp"
+
+namespace raypack::RAYPACK_ISA {
+
+/// Calls fn(MethodType{}) for the run-time method: one switch, outside the loops.
+template <class Fn>
+inline void with_method(Method method, Fn&& fn) {
+  switch (method) {
+    case Method::Naive: return fn(NaiveMethod{});
+    case Method::Geometric: return fn(GeometricMethod{});
+    case Method::Precise: return fn(PreciseMethod{});
+    case Method::Stable: break;
+  }
+  fn(StableMethod{});
+}
+
+template <class Lane>
+void render_tile_entry(const detail::SceneView& scene, const detail::CameraFrame& cam,
+                       const detail::RenderSettings& settings, const detail::TileRect& tile,
+                       float* rgb, uint64_t* shadow_rays) {
+  with_method(settings.method, [&](auto m) {
+    render_tile<decltype(m), Lane>(scene, cam, settings, tile, rgb, shadow_rays);
+  });
+}
+
+template <class Lane>
+void intersect_entry(const detail::SceneView& scene, Method method, std::size_t begin,
+                     std::size_t end, const RayStream& rays, const HitStream& hits) {
+  with_method(method, [&](auto m) { intersect_stream<decltype(m), Lane>(scene, begin, end, rays, hits); });
+}
+
+template <class Lane>
+void occluded_entry(const detail::SceneView& scene, Method method, std::size_t begin,
+                    std::size_t end, const RayStream& rays, uint8_t* occluded) {
+  with_method(method, [&](auto m) { occluded_stream<decltype(m), Lane>(scene, begin, end, rays, occluded); });
+}
+
+template <class Lane>
+const detail::IsaKernels& kernel_table(Isa isa) {
+  static const detail::IsaKernels table = {isa, unsigned(kWidth<Lane>), &render_tile_entry<Lane>,
+                                           &intersect_entry<Lane>, &occluded_entry<Lane>};
+  return table;
+}
+
+}  // namespace raypack::RAYPACK_ISA

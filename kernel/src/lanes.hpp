@@ -1,0 +1,139 @@
+// The shims that let `float` (the scalar path) and `xsimd::batch<float, A>`
+// share one kernel template: width, masks, select, any/all, loads and stores.
+//
+// Included only by ISA units; everything lives in the per-ISA namespace
+// RAYPACK_ISA so no inline copy compiled with AVX flags can be merged by the
+// linker into the scalar path.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+#include <xsimd/xsimd.hpp>
+
+#ifndef RAYPACK_ISA
+#error "lanes.hpp is for ISA units, which define RAYPACK_ISA"
+#endif
+
+namespace raypack::RAYPACK_ISA {
+
+template <class Lane>
+struct LaneTraits;
+
+template <>
+struct LaneTraits<float> {
+  static constexpr std::size_t kWidth = 1;
+  using Mask = bool;
+};
+
+template <class A>
+struct LaneTraits<xsimd::batch<float, A>> {
+  static constexpr std::size_t kWidth = xsimd::batch<float, A>::size;
+  using Mask = xsimd::batch_bool<float, A>;
+};
+
+template <class Lane>
+inline constexpr std::size_t kWidth = LaneTraits<Lane>::kWidth;
+template <class Lane>
+using MaskOf = typename LaneTraits<Lane>::Mask;
+
+// --- scalar overloads -------------------------------------------------------
+inline float select(bool m, float a, float b) { return m ? a : b; }
+inline double select(bool m, double a, double b) { return m ? a : b; }
+inline bool any(bool m) { return m; }
+inline bool all(bool m) { return m; }
+inline float load(const float* p) { return *p; }
+inline void store(float v, float* p) { *p = v; }
+inline float lane(float v, std::size_t) { return v; }
+
+// --- batch overloads --------------------------------------------------------
+// select, any and all for batches are xsimd's own, found by argument-dependent lookup.
+
+template <class Lane>
+inline Lane load(const float* p) {
+  if constexpr (std::is_same_v<Lane, float>) {
+    return *p;
+  } else {
+    return Lane::load_unaligned(p);
+  }
+}
+template <class A>
+inline void store(const xsimd::batch<float, A>& v, float* p) { v.store_unaligned(p); }
+
+// --- sphere ids carried as int32 bit patterns in float lanes ------------------
+// Selecting on bit patterns is exact, and it keeps one mask type for t and id.
+inline float id_bits(int32_t id) {
+  float f;
+  std::memcpy(&f, &id, sizeof f);
+  return f;
+}
+inline int32_t bits_id(float f) {
+  int32_t id;
+  std::memcpy(&id, &f, sizeof id);
+  return id;
+}
+
+template <class Lane>
+struct Vec3 {
+  Lane x, y, z;
+};
+template <class Lane>
+inline Vec3<Lane> operator+(const Vec3<Lane>& a, const Vec3<Lane>& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+template <class Lane>
+inline Vec3<Lane> operator-(const Vec3<Lane>& a, const Vec3<Lane>& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+template <class Lane>
+inline Vec3<Lane> operator*(const Vec3<Lane>& a, const Lane& s) { return {a.x * s, a.y * s, a.z * s}; }
+template <class Lane>
+inline Lane dot(const Vec3<Lane>& a, const Vec3<Lane>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+template <class Lane>
+inline Vec3<Lane> select(const MaskOf<Lane>& m, const Vec3<Lane>& a, const Vec3<Lane>& b) {
+  return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
+}
+
+}  // namespace raypack::RAYPACK_ISA
+
+namespace raypack::RAYPACK_ISA {
+
+/// Sum of all lanes.
+inline float reduce_add(float v) { return v; }
+template <class A>
+inline float reduce_add(const xsimd::batch<float, A>& v) { return xsimd::hadd(v); }
+
+/// The double-precision companion of a float lane type: `double` for the
+/// scalar path, two halves of `batch<double, A>` for a batch.
+template <class Lane>
+struct DoubleLanes {
+  using Type = double;
+  static constexpr std::size_t kParts = 1;
+};
+template <class A>
+struct DoubleLanes<xsimd::batch<float, A>> {
+  using Type = xsimd::batch<double, A>;
+  static constexpr std::size_t kParts = 2;
+};
+
+/// Loads `kWidth` doubles' worth of lanes from floats (converting).
+template <class D>
+inline D load_as_double(const float* p) {
+  if constexpr (std::is_same_v<D, double>) {
+    return double(*p);
+  } else {
+    alignas(64) double tmp[D::size];
+    for (std::size_t k = 0; k < D::size; ++k) tmp[k] = double(p[k]);
+    return D::load_aligned(tmp);
+  }
+}
+/// Stores lanes of doubles as floats (each rounded once).
+template <class D>
+inline void store_as_float(const D& v, float* p) {
+  if constexpr (std::is_same_v<D, double>) {
+    *p = float(v);
+  } else {
+    alignas(64) double tmp[D::size];
+    v.store_aligned(tmp);
+    for (std::size_t k = 0; k < D::size; ++k) p[k] = float(tmp[k]);
+  }
+}
+
+}  // namespace raypack::RAYPACK_ISA

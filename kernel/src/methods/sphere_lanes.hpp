@@ -1,0 +1,39 @@
+// A sphere as the intersection methods see it: one sphere broadcast to every
+// lane (brute force, BVH leaves) or one sphere per lane (shading, by hit id).
+#pragma once
+
+#include "../lanes.hpp"
+#include "../scene.hpp"
+
+namespace raypack::RAYPACK_ISA {
+
+template <class Lane>
+struct SphereLanes {
+  Vec3<Lane> center;
+  Lane radius, radius2, inv_radius;
+};
+
+template <class Lane>
+inline SphereLanes<Lane> broadcast_sphere(const detail::SceneView& s, std::size_t i) {
+  return {{Lane(s.cx[i]), Lane(s.cy[i]), Lane(s.cz[i])}, Lane(s.radius[i]), Lane(s.radius2[i]),
+          Lane(s.inv_radius[i])};
+}
+
+/// Per-lane load of array[id]; `id` holds int32 bits and must be a valid index in every lane.
+template <class Lane>
+inline Lane gather(const float* array, const Lane& id) {
+  if constexpr (std::is_same_v<Lane, float>) {
+    return array[bits_id(id)];
+  } else {
+    using A = typename Lane::arch_type;
+    return Lane::gather(array, xsimd::bitwise_cast<xsimd::batch<int32_t, A>>(id));
+  }
+}
+
+template <class Lane>
+inline SphereLanes<Lane> gather_sphere(const detail::SceneView& s, const Lane& id) {
+  return {{gather(s.cx, id), gather(s.cy, id), gather(s.cz, id)}, gather(s.radius, id),
+          gather(s.radius2, id), gather(s.inv_radius, id)};
+}
+
+}  // namespace raypack::RAYPACK_ISA

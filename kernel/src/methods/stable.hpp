@@ -1,0 +1,58 @@
+// The default method: Haines, Günther and Akenine-Möller, "Precision
+// Improvements for Ray/Sphere Intersection", Ray Tracing Gems ch. 7.
+//
+// The discriminant comes from the perpendicular distance of the centre to the
+// ray, r² - |f - (f·d)d|², which has no catastrophic cancellation when the
+// sphere is small and far away; the roots use the stable form
+// q = -(b + sign(b)·sqrt(disc)), t0 = c/q, t1 = q (unit d, so a = 1).
+#pragma once
+
+#include "../packet.hpp"
+#include "sphere_lanes.hpp"
+
+namespace raypack::RAYPACK_ISA {
+
+struct StableMethod {
+  /// Lanes whose ray hits the sphere at some t in [r.tmin, tmax); t gets that
+  /// nearest such root (the far root when the near one lies before tmin).
+  template <class Lane>
+  static MaskOf<Lane> intersect(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
+                                const Lane& tmax, Lane& t) {
+    // f from centre to origin; b = f·d is the (negated) distance to the foot point.
+    const Vec3<Lane> f = r.org - s.center;
+    const Lane b = dot(f, r.dir);
+    const Vec3<Lane> perp = f - r.dir * b;
+    const Lane disc = s.radius2 - dot(perp, perp);
+    MaskOf<Lane> hit = disc >= Lane(0.f);
+    if (!any(hit)) return hit;
+
+    // Stable roots: no -b + sqrt(disc) subtraction of nearly equal numbers.
+    using xsimd::copysign;
+    using xsimd::sqrt;
+    const Lane q = -(b + copysign(sqrt(disc), b));
+    const Lane c = dot(f, f) - s.radius2;
+    const Lane t0 = c / q;
+    const Lane near_t = select(t0 < q, t0, q);
+    const Lane far_t = select(t0 < q, q, t0);
+    t = select(near_t >= r.tmin, near_t, far_t);
+    return hit && (t >= r.tmin) && (t < tmax);
+  }
+
+  /// Unit outward normal at the hit t. P - C = perp + (t + b)·d, and t + b is
+  /// ±sqrt(disc) exactly in theory; using it avoids the cancellation in o + t·d - c.
+  template <class Lane>
+  static Vec3<Lane> normal(const RayPacket<Lane>& r, const SphereLanes<Lane>& s, const Lane& t) {
+    using xsimd::sqrt;
+    const Vec3<Lane> f = r.org - s.center;
+    const Lane b = dot(f, r.dir);
+    const Vec3<Lane> perp = f - r.dir * b;
+    const Lane disc = s.radius2 - dot(perp, perp);
+    const Lane root = sqrt(select(disc > Lane(0.f), disc, Lane(0.f)));
+    const Lane along = select(t + b < Lane(0.f), -root, root);
+    const Vec3<Lane> n = perp + r.dir * along;
+    const Lane len = sqrt(dot(n, n));
+    return {n.x / len, n.y / len, n.z / len};
+  }
+};
+
+}  // namespace raypack::RAYPACK_ISA

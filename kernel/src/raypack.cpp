@@ -1,0 +1,35 @@
+// Names, parsing and versions of the public API.
+#include "raypack/raypack.hpp"
+
+#include <xsimd/config/xsimd_config.hpp>
+
+namespace raypack {
+
+const char* method_name(Method method) {
+  switch (method) {
+    case Method::Stable: return "stable";
+    case Method::Naive: return "naive";
+    case Method::Geometric: return "geometric";
+    case Method::Precise: return "precise";
+  }
+  return "unknown";
+}
+
+bool parse_method(const std::string& name, Method* method) {
+  for (Method m : {Method::Stable, Method::Naive, Method::Geometric, Method::Precise})
+    if (name == method_name(m)) {
+      *method = m;
+      return true;
+    }
+  return false;
+}
+
+const char* version() { return RAYPACK_VERSION; }
+
+#define RAYPACK_STR2(x) #x
+#define RAYPACK_STR(x) RAYPACK_STR2(x)
+const char* xsimd_version() {
+  return RAYPACK_STR(XSIMD_VERSION_MAJOR) "." RAYPACK_STR(XSIMD_VERSION_MINOR) "." RAYPACK_STR(XSIMD_VERSION_PATCH);
+}
+
+}  // namespace raypack

@@ -1,0 +1,126 @@
+// The renderer: validates the camera, cuts the image into tiles and hands them
+// to a pool of threads; each tile runs the chosen ISA's tile kernel.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <system_error>
+#include <thread>
+#include <vector>
+
+#include "dispatch.hpp"
+#include "render_settings.hpp"
+
+namespace raypack {
+namespace detail {
+namespace {
+
+constexpr uint32_t kTileSize = 16;  // pixels; a multiple of every packet block
+constexpr uint64_t kMaxPixels = uint64_t(1) << 28;
+
+Status invalid(const std::string& m) { return {StatusCode::InvalidArgument, m}; }
+
+}  // namespace
+
+Status make_camera_frame(const Camera& c, CameraFrame* frame) {
+  const char* names[] = {"pos", "look_at", "up"};
+  const float* vecs[] = {c.pos, c.look_at, c.up};
+  for (int v = 0; v < 3; ++v)
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(vecs[v][k]))
+        return invalid(std::string("camera.") + names[v] + "[" + std::to_string(k) + "] is " +
+                       std::to_string(vecs[v][k]) + " (must be finite)");
+  if (!(c.vfov_deg > 0.f && c.vfov_deg < 180.f))
+    return invalid("camera.vfov_deg is " + std::to_string(c.vfov_deg) + " (must be in (0, 180))");
+  if (c.width == 0 || c.height == 0)
+    return invalid("camera: width and height must be > 0 (got " + std::to_string(c.width) + "x" +
+                   std::to_string(c.height) + ")");
+  if (uint64_t(c.width) * c.height > kMaxPixels)
+    return invalid("camera: " + std::to_string(c.width) + "x" + std::to_string(c.height) +
+                   " exceeds the limit of 2^28 pixels");
+  double fwd[3], up[3], right[3];
+  for (int k = 0; k < 3; ++k) fwd[k] = double(c.look_at[k]) - c.pos[k], up[k] = c.up[k];
+  auto norm = [](double* v) {
+    const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (!(len > 0.0) || !std::isfinite(len)) return false;
+    for (int k = 0; k < 3; ++k) v[k] /= len;
+    return true;
+  };
+  if (!norm(fwd)) return invalid("camera: look_at equals pos (no viewing direction)");
+  right[0] = fwd[1] * up[2] - fwd[2] * up[1];
+  right[1] = fwd[2] * up[0] - fwd[0] * up[2];
+  right[2] = fwd[0] * up[1] - fwd[1] * up[0];
+  if (!norm(right)) return invalid("camera.up is zero or parallel to the viewing direction");
+  // The true up, orthogonal to forward and right.
+  up[0] = right[1] * fwd[2] - right[2] * fwd[1];
+  up[1] = right[2] * fwd[0] - right[0] * fwd[2];
+  up[2] = right[0] * fwd[1] - right[1] * fwd[0];
+  const double half_h = std::tan(double(c.vfov_deg) * 3.14159265358979323846 / 360.0);
+  const double half_w = half_h * double(c.width) / double(c.height);
+  for (int k = 0; k < 3; ++k) {
+    frame->origin[k] = c.pos[k];
+    frame->corner[k] = float(fwd[k] - right[k] * half_w + up[k] * half_h);
+    frame->right[k] = float(right[k] * 2.0 * half_w / c.width);
+    frame->down[k] = float(-up[k] * 2.0 * half_h / c.height);
+  }
+  frame->width = c.width;
+  frame->height = c.height;
+  return {};
+}
+
+}  // namespace detail
+
+Status render(const Scene& scene, const Camera& camera, const RenderOptions& options, float* rgb,
+              RenderStats* stats) {
+  if (!scene.committed()) return {StatusCode::NotCommitted, "render: scene is not committed"};
+  if (rgb == nullptr) return {StatusCode::InvalidArgument, "render: rgb is null"};
+  detail::CameraFrame frame;
+  if (Status s = detail::make_camera_frame(camera, &frame); !s.ok()) return s;
+  Isa isa;
+  if (Status s = resolve_isa(options.isa, &isa); !s.ok()) return s;
+  const detail::IsaKernels& k = detail::kernels(isa);
+  const detail::SceneView view = detail::view_of(scene.data());
+  const detail::RenderSettings settings{options.method, options.shading, options.shadows};
+
+  const uint32_t tiles_x = (frame.width + detail::kTileSize - 1) / detail::kTileSize;
+  const uint32_t tiles_y = (frame.height + detail::kTileSize - 1) / detail::kTileSize;
+  const uint64_t tile_count = uint64_t(tiles_x) * tiles_y;
+  unsigned threads = options.threads != 0 ? options.threads : std::thread::hardware_concurrency();
+  threads = unsigned(std::clamp<uint64_t>(threads == 0 ? 1 : threads, 1, tile_count));
+
+  // Tiles are handed out by an atomic counter; every pixel is computed by the
+  // same code whichever thread takes its tile, so the image does not depend
+  // on the thread count or the order.
+  std::atomic<uint64_t> next{0};
+  std::vector<uint64_t> shadow_rays(threads, 0);
+  auto worker = [&](unsigned w) {
+    for (uint64_t t = next.fetch_add(1); t < tile_count; t = next.fetch_add(1)) {
+      const uint32_t tx = uint32_t(t % tiles_x), ty = uint32_t(t / tiles_x);
+      const detail::TileRect tile{tx * detail::kTileSize, ty * detail::kTileSize,
+                                  std::min(frame.width, (tx + 1) * detail::kTileSize),
+                                  std::min(frame.height, (ty + 1) * detail::kTileSize)};
+      k.render_tile(view, frame, settings, tile, rgb, &shadow_rays[w]);
+    }
+  };
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::thread> pool;
+  try {
+    for (unsigned w = 1; w < threads; ++w) pool.emplace_back(worker, w);
+  } catch (const std::system_error&) {
+    // Fewer threads than asked: the work is shared by those that started.
+  }
+  worker(0);
+  for (std::thread& t : pool) t.join();
+  const auto stop = std::chrono::steady_clock::now();
+
+  if (stats != nullptr) {
+    stats->primary_rays = uint64_t(frame.width) * frame.height;
+    stats->shadow_rays = 0;
+    for (uint64_t n : shadow_rays) stats->shadow_rays += n;
+    stats->seconds = std::chrono::duration<double>(stop - start).count();
+    stats->isa = isa;
+  }
+  return {};
+}
+
+}  // namespace raypack

@@ -1,0 +1,35 @@
+// Plain per-render settings and the camera frame, shared by the renderer
+// (baseline code) and the ISA kernels.
+#pragma once
+
+#include <cstdint>
+
+#include "raypack/raypack.hpp"
+
+namespace raypack::detail {
+
+struct RenderSettings {
+  Method method = Method::Stable;
+  Shading shading = Shading::Lambert;
+  bool shadows = true;
+};
+
+/// Primary ray of pixel (x, y): direction = corner + right·(x + 0.5) + down·(y + 0.5),
+/// normalised in the kernel; all rays start at `origin`.
+struct CameraFrame {
+  float origin[3];
+  float corner[3];
+  float right[3];
+  float down[3];
+  uint32_t width, height;
+};
+
+/// Validates the camera and builds its frame (in double, rounded once).
+Status make_camera_frame(const Camera& camera, CameraFrame* frame);
+
+/// A rectangle of pixels [x0, x1) x [y0, y1).
+struct TileRect {
+  uint32_t x0, y0, x1, y1;
+};
+
+}  // namespace raypack::detail

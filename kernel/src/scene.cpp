@@ -1,0 +1,194 @@
+// Scene building and validation: what callers add, checked, and laid out as
+// padded SoA arrays with r², 1/r and light radiance precomputed.
+#include "scene.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <sstream>
+
+namespace raypack {
+namespace detail {
+
+template <class T>
+T* AlignedAllocator<T>::allocate(std::size_t n) {
+  if (n > SIZE_MAX / sizeof(T) - 64) throw std::bad_alloc();
+  std::size_t bytes = (n * sizeof(T) + 63) / 64 * 64;
+  void* p = std::aligned_alloc(64, bytes == 0 ? 64 : bytes);
+  if (p == nullptr) throw std::bad_alloc();
+  return static_cast<T*>(p);
+}
+template <class T>
+void AlignedAllocator<T>::deallocate(T* p, std::size_t) noexcept {
+  std::free(p);
+}
+template struct AlignedAllocator<float>;
+
+SceneView view_of(const SceneData& d) {
+  return SceneView{d.sphere_count, d.padded_count, d.cx.data(), d.cy.data(), d.cz.data(),
+                   d.radius.data(), d.radius2.data(), d.inv_radius.data(), d.albedo_r.data(),
+                   d.albedo_g.data(), d.albedo_b.data(), d.light_count, d.light_x.data(),
+                   d.light_y.data(), d.light_z.data(), d.radiance_r.data(), d.radiance_g.data(),
+                   d.radiance_b.data(), {d.background[0], d.background[1], d.background[2]}};
+}
+
+}  // namespace detail
+
+namespace {
+
+Status invalid(const std::string& message) { return {StatusCode::InvalidArgument, message}; }
+
+std::string describe(float v) {
+  std::ostringstream s;
+  s.precision(9);
+  s << v;
+  return s.str();
+}
+
+Status check_not_committed(const detail::SceneData& d) {
+  if (d.committed)
+    return {StatusCode::NotCommitted, "scene: already committed; it is read-only after commit()"};
+  return {};
+}
+
+}  // namespace
+
+Scene::Scene() : data_(std::make_unique<detail::SceneData>()) {}
+Scene::~Scene() = default;
+Scene::Scene(Scene&&) noexcept = default;
+Scene& Scene::operator=(Scene&&) noexcept = default;
+
+Status Scene::add_spheres(std::size_t count, const float* cx, const float* cy, const float* cz,
+                          const float* radius, const float* albedo_r, const float* albedo_g,
+                          const float* albedo_b) {
+  if (Status s = check_not_committed(*data_); !s.ok()) return s;
+  if (count == 0) return {};
+  const char* names[] = {"cx", "cy", "cz", "radius"};
+  const float* arrays[] = {cx, cy, cz, radius};
+  for (int k = 0; k < 4; ++k)
+    if (arrays[k] == nullptr) return invalid(std::string("add_spheres: ") + names[k] + " is null");
+  const float* albedo[] = {albedo_r, albedo_g, albedo_b};
+  const std::size_t first = data_->spheres.size();
+  // Check everything before adding anything: a failed call leaves the scene as it was.
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::string where = "sphere " + std::to_string(first + i) + ": ";
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(arrays[k][i]))
+        return invalid(where + names[k] + " is " + describe(arrays[k][i]) + " (must be finite)");
+    if (!std::isfinite(radius[i]) || !(radius[i] > 0.f))
+      return invalid(where + "radius is " + describe(radius[i]) + " (must be finite and > 0)");
+    for (int k = 0; k < 3; ++k)
+      if (albedo[k] != nullptr && (!std::isfinite(albedo[k][i]) || albedo[k][i] < 0.f))
+        return invalid(where + "albedo[" + std::to_string(k) + "] is " + describe(albedo[k][i]) +
+                       " (must be finite and >= 0)");
+  }
+  try {
+    data_->spheres.reserve(first + count);
+  } catch (const std::bad_alloc&) {
+    return {StatusCode::OutOfMemory, "add_spheres: out of memory for " + std::to_string(count) + " spheres"};
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    Sphere s;
+    s.center[0] = cx[i];
+    s.center[1] = cy[i];
+    s.center[2] = cz[i];
+    s.radius = radius[i];
+    for (int k = 0; k < 3; ++k) s.albedo[k] = albedo[k] ? albedo[k][i] : kDefaultAlbedo;
+    data_->spheres.push_back(s);
+  }
+  return {};
+}
+
+Status Scene::add_sphere(const Sphere& s) {
+  return add_spheres(1, &s.center[0], &s.center[1], &s.center[2], &s.radius, &s.albedo[0],
+                     &s.albedo[1], &s.albedo[2]);
+}
+
+Status Scene::add_distant_light(const DistantLight& light) {
+  if (Status s = check_not_committed(*data_); !s.ok()) return s;
+  const std::string where = "light " + std::to_string(data_->lights.size()) + ": ";
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(light.direction[k]))
+      return invalid(where + "direction[" + std::to_string(k) + "] is " +
+                     describe(light.direction[k]) + " (must be finite)");
+  const double len2 = double(light.direction[0]) * light.direction[0] +
+                      double(light.direction[1]) * light.direction[1] +
+                      double(light.direction[2]) * light.direction[2];
+  if (!(len2 > 0.0)) return invalid(where + "direction has zero length");
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(light.color[k]) || light.color[k] < 0.f)
+      return invalid(where + "color[" + std::to_string(k) + "] is " + describe(light.color[k]) +
+                     " (must be finite and >= 0)");
+  if (!std::isfinite(light.intensity) || light.intensity < 0.f)
+    return invalid(where + "intensity is " + describe(light.intensity) + " (must be finite and >= 0)");
+  data_->lights.push_back(light);
+  return {};
+}
+
+Status Scene::set_background(float r, float g, float b) {
+  if (Status s = check_not_committed(*data_); !s.ok()) return s;
+  const float rgb[3] = {r, g, b};
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(rgb[k]))
+      return invalid("background[" + std::to_string(k) + "] is " + describe(rgb[k]) + " (must be finite)");
+  for (int k = 0; k < 3; ++k) data_->background[k] = rgb[k];
+  return {};
+}
+
+Status Scene::commit() {
+  if (Status s = check_not_committed(*data_); !s.ok()) return s;
+  detail::SceneData& d = *data_;
+  const std::size_t n = d.spheres.size();
+  const std::size_t padded = (n + detail::kSpherePadding - 1) / detail::kSpherePadding * detail::kSpherePadding;
+  try {
+    for (detail::FloatArray* a : {&d.cx, &d.cy, &d.cz, &d.radius, &d.radius2, &d.inv_radius,
+                                  &d.albedo_r, &d.albedo_g, &d.albedo_b})
+      a->assign(padded == 0 ? detail::kSpherePadding : padded, 0.f);
+    for (detail::FloatArray* a : {&d.light_x, &d.light_y, &d.light_z, &d.radiance_r,
+                                  &d.radiance_g, &d.radiance_b})
+      a->assign(d.lights.size(), 0.f);
+  } catch (const std::bad_alloc&) {
+    return {StatusCode::OutOfMemory, "commit: out of memory laying out " + std::to_string(n) + " spheres"};
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const Sphere& s = d.spheres[i];
+    d.cx[i] = s.center[0];
+    d.cy[i] = s.center[1];
+    d.cz[i] = s.center[2];
+    d.radius[i] = s.radius;
+    d.radius2[i] = s.radius * s.radius;
+    d.inv_radius[i] = 1.f / s.radius;
+    d.albedo_r[i] = s.albedo[0];
+    d.albedo_g[i] = s.albedo[1];
+    d.albedo_b[i] = s.albedo[2];
+  }
+  // Padding: r² = -1 makes every method's discriminant negative, so no ray hits.
+  for (std::size_t i = n; i < d.radius2.size(); ++i) d.radius2[i] = -1.f;
+  constexpr double kInvPi = 0.318309886183790671537767526745;
+  for (std::size_t i = 0; i < d.lights.size(); ++i) {
+    const DistantLight& l = d.lights[i];
+    const double x = l.direction[0], y = l.direction[1], z = l.direction[2];
+    const double len = std::sqrt(x * x + y * y + z * z);
+    d.light_x[i] = float(-x / len);
+    d.light_y[i] = float(-y / len);
+    d.light_z[i] = float(-z / len);
+    d.radiance_r[i] = float(double(l.intensity) * l.color[0] * kInvPi);
+    d.radiance_g[i] = float(double(l.intensity) * l.color[1] * kInvPi);
+    d.radiance_b[i] = float(double(l.intensity) * l.color[2] * kInvPi);
+  }
+  d.sphere_count = n;
+  d.padded_count = padded;
+  d.light_count = d.lights.size();
+  d.spheres.clear();
+  d.spheres.shrink_to_fit();
+  d.committed = true;
+  return {};
+}
+
+bool Scene::committed() const { return data_->committed; }
+std::size_t Scene::sphere_count() const {
+  return data_->committed ? data_->sphere_count : data_->spheres.size();
+}
+std::size_t Scene::light_count() const { return data_->lights.size(); }
+
+}  // namespace raypack

@@ -1,0 +1,64 @@
+// The scene as the kernels read it: SoA spheres padded to the widest SIMD
+// width, distant lights with everything per-ray work would recompute folded in.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "raypack/raypack.hpp"
+
+namespace raypack::detail {
+
+/// Sphere arrays are padded to a multiple of this (the AVX-512 width) with
+/// spheres no ray can hit (r² = -1), so a kernel that puts spheres in lanes
+/// needs no tail loop.
+inline constexpr std::size_t kSpherePadding = 16;
+
+/// A float vector whose data is 64-byte aligned (one cache line, one zmm).
+template <class T>
+struct AlignedAllocator {
+  using value_type = T;
+  AlignedAllocator() = default;
+  template <class U>
+  AlignedAllocator(const AlignedAllocator<U>&) {}
+  T* allocate(std::size_t n);
+  void deallocate(T* p, std::size_t) noexcept;
+  template <class U>
+  bool operator==(const AlignedAllocator<U>&) const { return true; }
+  template <class U>
+  bool operator!=(const AlignedAllocator<U>&) const { return false; }
+};
+using FloatArray = std::vector<float, AlignedAllocator<float>>;
+
+struct SceneData {
+  // What callers added, kept until commit.
+  std::vector<Sphere> spheres;
+  std::vector<DistantLight> lights;
+  float background[3] = {0.f, 0.f, 0.f};
+  bool committed = false;
+
+  // Built by commit(). Spheres: centre, radius, r², 1/r, albedo.
+  std::size_t sphere_count = 0;   ///< real spheres
+  std::size_t padded_count = 0;   ///< multiple of kSpherePadding
+  FloatArray cx, cy, cz, radius, radius2, inv_radius, albedo_r, albedo_g, albedo_b;
+  // Lights: L = -normalize(direction), and radiance = intensity * colour / pi.
+  std::size_t light_count = 0;
+  FloatArray light_x, light_y, light_z, radiance_r, radiance_g, radiance_b;
+};
+
+/// Read-only view the ISA kernels get (plain pointers, no allocator types).
+struct SceneView {
+  std::size_t sphere_count;
+  std::size_t padded_count;
+  const float *cx, *cy, *cz, *radius, *radius2, *inv_radius;
+  const float *albedo_r, *albedo_g, *albedo_b;
+  std::size_t light_count;
+  const float *light_x, *light_y, *light_z;
+  const float *radiance_r, *radiance_g, *radiance_b;
+  float background[3];
+};
+
+SceneView view_of(const SceneData& data);
+
+}  // namespace raypack::detail

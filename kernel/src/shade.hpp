@@ -1,0 +1,81 @@
+// Shading of a packet after intersection: Lambert's cosine law summed over
+// distant lights (with occlusion rays), or the facing ratio; background for
+// misses. Scratchapixel, "Introduction to Shading": albedo / pi * intensity *
+// colour * max(0, N·L), with L = -light direction.
+#pragma once
+
+#include "intersect.hpp"
+#include "render_settings.hpp"
+
+namespace raypack::RAYPACK_ISA {
+
+// gamma(n) = n·eps / (1 - n·eps), eps = 2^-24: pbrt-v4's bound on n roundings.
+constexpr float rounding_gamma(int n) {
+  constexpr double eps = 1.0 / 16777216.0;
+  return float(n * eps / (1.0 - n * eps));
+}
+
+/// Origin of an occlusion ray leaving a sphere at its surface, after pbrt-v4
+/// (shapes.h, Sphere; OffsetRayOrigin). The hit point is reprojected onto the
+/// sphere as C + r·N; its rounding error is bounded per component by
+/// gamma(5)·|r·N| (the reprojection) plus gamma(3)·(|C| + |r·N|) (adding the
+/// centre, and the rounding of the offset sum itself, which pbrt covers by a
+/// further one-float step). The origin moves along N by that bound projected
+/// on N: far enough that the sphere cannot shadow itself, and only as far as
+/// the numbers require, so thin gaps between spheres stay open.
+template <class Lane>
+inline Vec3<Lane> occlusion_origin(const SphereLanes<Lane>& s, const Vec3<Lane>& n) {
+  using xsimd::abs;
+  const Vec3<Lane> on_sphere = n * s.radius;
+  const Vec3<Lane> p = s.center + on_sphere;
+  const Lane g5(rounding_gamma(5)), g3(rounding_gamma(3));
+  const Vec3<Lane> err = {g5 * abs(on_sphere.x) + g3 * (abs(s.center.x) + abs(on_sphere.x)),
+                          g5 * abs(on_sphere.y) + g3 * (abs(s.center.y) + abs(on_sphere.y)),
+                          g5 * abs(on_sphere.z) + g3 * (abs(s.center.z) + abs(on_sphere.z))};
+  const Lane offset = abs(n.x) * err.x + abs(n.y) * err.y + abs(n.z) * err.z;
+  return p + n * offset;
+}
+
+/// Linear RGB of each lane, and the number of occlusion rays cast (in `shadow_rays`).
+template <class Method, class Lane>
+inline Vec3<Lane> shade(const detail::SceneView& s, const detail::RenderSettings& settings,
+                        const RayPacket<Lane>& ray, const HitPacket<Lane>& hit, Lane& shadow_rays) {
+  const Vec3<Lane> background = {Lane(s.background[0]), Lane(s.background[1]), Lane(s.background[2])};
+  const MaskOf<Lane> hit_mask = is_hit(hit);
+  if (!any(hit_mask)) return background;
+
+  // Surface data of the sphere each lane hit (lane 0's sphere stands in for misses).
+  const Lane id = select(hit_mask, hit.id, Lane(id_bits(0)));
+  const SphereLanes<Lane> sphere = gather_sphere(s, id);
+  const Vec3<Lane> n = Method::normal(ray, sphere, hit.t);
+
+  Vec3<Lane> rgb;
+  if (settings.shading == Shading::Facing) {
+    const Lane facing = -dot(n, ray.dir);
+    const Lane value = select(facing > Lane(0.f), facing, Lane(0.f));
+    rgb = {value, value, value};
+  } else {
+    const Vec3<Lane> albedo = {gather(s.albedo_r, id), gather(s.albedo_g, id), gather(s.albedo_b, id)};
+    Vec3<Lane> irradiance = {Lane(0.f), Lane(0.f), Lane(0.f)};
+    Vec3<Lane> origin;
+    if (settings.shadows) origin = occlusion_origin(sphere, n);
+    for (std::size_t l = 0; l < s.light_count; ++l) {
+      const Vec3<Lane> to_light = {Lane(s.light_x[l]), Lane(s.light_y[l]), Lane(s.light_z[l])};
+      const Lane cos_theta = dot(n, to_light);
+      MaskOf<Lane> lit = hit_mask && (cos_theta > Lane(0.f));
+      if (!any(lit)) continue;
+      if (settings.shadows) {
+        const Lane inf(std::numeric_limits<float>::infinity());
+        const RayPacket<Lane> shadow = {origin, to_light, select(lit, Lane(0.f), inf), select(lit, inf, -inf)};
+        shadow_rays = shadow_rays + select(lit, Lane(1.f), Lane(0.f));
+        lit = lit && !occluded_any<Method>(s, shadow);
+      }
+      const Lane cos_lit = select(lit, cos_theta, Lane(0.f));
+      irradiance = irradiance + Vec3<Lane>{Lane(s.radiance_r[l]), Lane(s.radiance_g[l]), Lane(s.radiance_b[l])} * cos_lit;
+    }
+    rgb = {albedo.x * irradiance.x, albedo.y * irradiance.y, albedo.z * irradiance.z};
+  }
+  return select(hit_mask, rgb, background);
+}
+
+}  // namespace raypack::RAYPACK_ISA

@@ -1,0 +1,101 @@
+// Caller ray streams cut into packets of the ISA's width: directions are
+// normalised here (t ranges scaled to match, hits scaled back), the tail
+// packet is padded with inactive lanes, then the same nearest-hit and
+// any-hit kernels as the renderer's run.
+#pragma once
+
+#include <algorithm>
+#include <limits>
+
+#include "intersect.hpp"
+
+namespace raypack::RAYPACK_ISA {
+
+/// Loads rays [i, i + n) (n <= width) as a unit-direction packet; `length`
+/// gets |d| per lane so t can be scaled back to the caller's units.
+template <class Lane>
+inline RayPacket<Lane> load_stream_packet(const RayStream& rays, std::size_t i, std::size_t n,
+                                          Lane& length) {
+  constexpr std::size_t W = kWidth<Lane>;
+  const float* src[8] = {rays.org_x, rays.org_y, rays.org_z, rays.dir_x,
+                         rays.dir_y, rays.dir_z, rays.tnear, rays.tfar};
+  Lane v[8];
+  if (n == W) {
+    for (int k = 0; k < 8; ++k) v[k] = load<Lane>(src[k] + i);
+  } else {
+    // Tail: unit +z direction, empty t range, so the lane can never hit.
+    const float inf = std::numeric_limits<float>::infinity();
+    const float filler[8] = {0.f, 0.f, 0.f, 0.f, 0.f, 1.f, inf, -inf};
+    alignas(64) float tmp[W];
+    for (int k = 0; k < 8; ++k) {
+      for (std::size_t j = 0; j < W; ++j) tmp[j] = j < n ? src[k][i + j] : filler[k];
+      v[k] = load<Lane>(tmp);
+    }
+  }
+  using xsimd::nextafter;
+  using xsimd::sqrt;
+  const Vec3<Lane> d = {v[3], v[4], v[5]};
+  length = sqrt(dot(d, d));
+  const Lane inf(std::numeric_limits<float>::infinity());
+  // The kernels' tmax is exclusive; the stream's tfar is inclusive.
+  return {{v[0], v[1], v[2]}, {d.x / length, d.y / length, d.z / length}, v[6] * length,
+          nextafter(v[7] * length, inf)};
+}
+
+template <class Lane>
+inline void store_stream(const Lane& value, float* dst, std::size_t i, std::size_t n) {
+  constexpr std::size_t W = kWidth<Lane>;
+  if (n == W) {
+    store(value, dst + i);
+  } else {
+    alignas(64) float tmp[W];
+    store(value, tmp);
+    std::copy(tmp, tmp + n, dst + i);
+  }
+}
+
+template <class Method, class Lane>
+inline void intersect_stream(const detail::SceneView& scene, std::size_t begin, std::size_t end,
+                             const RayStream& rays, const HitStream& hits) {
+  constexpr std::size_t W = kWidth<Lane>;
+  const Lane inf(std::numeric_limits<float>::infinity());
+  for (std::size_t i = begin; i < end; i += W) {
+    const std::size_t n = std::min(W, end - i);
+    Lane length;
+    const RayPacket<Lane> ray = load_stream_packet(rays, i, n, length);
+    HitPacket<Lane> hit = no_hit(ray);
+    intersect_nearest<Method>(scene, ray, hit);
+    const MaskOf<Lane> hit_mask = is_hit(hit);
+    store_stream(select(hit_mask, hit.t / length, inf), hits.t, i, n);
+    alignas(64) float ids[W];
+    store(hit.id, ids);
+    for (std::size_t k = 0; k < n; ++k) hits.sphere[i + k] = bits_id(ids[k]);
+    if (hits.ng_x != nullptr) {
+      Vec3<Lane> ng = {Lane(0.f), Lane(0.f), Lane(0.f)};
+      if (any(hit_mask)) {
+        const Lane id = select(hit_mask, hit.id, Lane(id_bits(0)));
+        ng = select(hit_mask, Method::normal(ray, gather_sphere(scene, id), hit.t), ng);
+      }
+      store_stream(ng.x, hits.ng_x, i, n);
+      store_stream(ng.y, hits.ng_y, i, n);
+      store_stream(ng.z, hits.ng_z, i, n);
+    }
+  }
+}
+
+template <class Method, class Lane>
+inline void occluded_stream(const detail::SceneView& scene, std::size_t begin, std::size_t end,
+                            const RayStream& rays, uint8_t* occluded) {
+  constexpr std::size_t W = kWidth<Lane>;
+  for (std::size_t i = begin; i < end; i += W) {
+    const std::size_t n = std::min(W, end - i);
+    Lane length;
+    const RayPacket<Lane> ray = load_stream_packet(rays, i, n, length);
+    const MaskOf<Lane> blocked = occluded_any<Method>(scene, ray);
+    alignas(64) float flags[W];
+    store(select(blocked, Lane(1.f), Lane(0.f)), flags);
+    for (std::size_t k = 0; k < n; ++k) occluded[i + k] = flags[k] != 0.f;
+  }
+}
+
+}  // namespace raypack::RAYPACK_ISA

@@ -1,0 +1,3 @@
+# The GoogleTest suite, run by ctest.
+find_package(GTest REQUIRED)
+include(GoogleTest)
