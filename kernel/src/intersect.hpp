@@ -28,12 +28,38 @@ inline void intersect_nearest(const detail::SceneView& s, const RayPacket<Lane>&
   }
 }
 
+/// intersect_nearest for packets whose rays all start at the point the
+/// `shared` constants were built for. A sphere is skipped unless some lane
+/// passes b² + k >= 0 (b = f·d): r² - |f|² + b² is the perpendicular-distance
+/// discriminant up to rounding, and k carries a slack far above that rounding,
+/// so the skip never drops a sphere the method's exact test accepts. Methods
+/// that keep their own float behaviour on display (naive, geometric) opt out.
+template <class Method, class Lane>
+inline void intersect_nearest_shared_origin(const detail::SceneView& s,
+                                            const detail::SharedOriginSpheres& shared,
+                                            const RayPacket<Lane>& r, HitPacket<Lane>& hit) {
+  if constexpr (!Method::kSharedOriginFilter) {
+    intersect_nearest<Method>(s, r, hit);
+  } else {
+    for (std::size_t i = 0; i < s.sphere_count; ++i) {
+      const Lane b = filter_dot(Vec3<Lane>{Lane(shared.fx[i]), Lane(shared.fy[i]), Lane(shared.fz[i])}, r.dir);
+      if (!any(filter_fma(b, b, Lane(shared.k[i])) >= Lane(0.f))) continue;
+      Lane t;
+      const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), hit.t, t);
+      if (any(m)) {
+        hit.t = select(m, t, hit.t);
+        hit.id = select(m, Lane(id_bits(int32_t(i))), hit.id);
+      }
+    }
+  }
+}
+
 /// Lanes for which some sphere lies in [tmin, tmax); stops once every active
 /// lane is blocked.
 template <class Method, class Lane>
 inline MaskOf<Lane> occluded_any(const detail::SceneView& s, const RayPacket<Lane>& r) {
   const MaskOf<Lane> inactive = !active(r);
-  MaskOf<Lane> blocked = inactive && !inactive;  // all false, for either lane type
+  MaskOf<Lane> blocked = no_lanes<Lane>();
   for (std::size_t i = 0; i < s.sphere_count; ++i) {
     Lane t;
     const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), r.tmax, t);

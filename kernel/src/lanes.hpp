@@ -74,6 +74,12 @@ inline int32_t bits_id(float f) {
   return id;
 }
 
+/// A mask with every lane false.
+template <class Lane>
+inline MaskOf<Lane> no_lanes() {
+  return MaskOf<Lane>(false);
+}
+
 template <class Lane>
 struct Vec3 {
   Lane x, y, z;
@@ -94,6 +100,20 @@ inline Vec3<Lane> select(const MaskOf<Lane>& m, const Vec3<Lane>& a, const Vec3<
 }  // namespace raypack::RAYPACK_ISA
 
 namespace raypack::RAYPACK_ISA {
+
+/// a * b + c, fused where the ISA has FMA. Results then differ between paths
+/// in the last bit, so this is only for conservative filters whose margin
+/// covers that (never for a value a kernel returns).
+inline float filter_fma(float a, float b, float c) { return a * b + c; }
+template <class A>
+inline xsimd::batch<float, A> filter_fma(const xsimd::batch<float, A>& a, const xsimd::batch<float, A>& b,
+                                         const xsimd::batch<float, A>& c) {
+  return xsimd::fma(a, b, c);
+}
+template <class Lane>
+inline Lane filter_dot(const Vec3<Lane>& a, const Vec3<Lane>& b) {
+  return filter_fma(a.x, b.x, filter_fma(a.y, b.y, a.z * b.z));
+}
 
 /// Sum of all lanes.
 inline float reduce_add(float v) { return v; }

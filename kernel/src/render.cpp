@@ -10,6 +10,7 @@
 
 #include "dispatch.hpp"
 #include "render_settings.hpp"
+#include "scene.hpp"
 
 namespace raypack {
 namespace detail {
@@ -68,6 +69,23 @@ Status make_camera_frame(const Camera& c, CameraFrame* frame) {
   return {};
 }
 
+void fill_shared_origin(const SceneView& s, const float origin[3], float* storage,
+                        SharedOriginSpheres* out) {
+  const std::size_t n = s.sphere_count;
+  float *fx = storage, *fy = storage + n, *fz = storage + 2 * n, *k = storage + 3 * n;
+  for (std::size_t i = 0; i < n; ++i) {
+    // f exactly as the kernels compute it (one float subtraction per component).
+    fx[i] = origin[0] - s.cx[i];
+    fy[i] = origin[1] - s.cy[i];
+    fz[i] = origin[2] - s.cz[i];
+    const double f2 = double(fx[i]) * fx[i] + double(fy[i]) * fy[i] + double(fz[i]) * fz[i];
+    const double r2 = double(s.radius2[i]);
+    // Slack of 2^-18 (|f|² + r²): far above the float errors of the exact test.
+    k[i] = float(r2 - f2 + (f2 + std::fabs(r2)) * (1.0 / 262144.0));
+  }
+  *out = {fx, fy, fz, k};
+}
+
 }  // namespace detail
 
 Status render(const Scene& scene, const Camera& camera, const RenderOptions& options, float* rgb,
@@ -81,6 +99,13 @@ Status render(const Scene& scene, const Camera& camera, const RenderOptions& opt
   const detail::IsaKernels& k = detail::kernels(isa);
   const detail::SceneView view = detail::view_of(scene.data());
   const detail::RenderSettings settings{options.method, options.shading, options.shadows};
+  std::vector<float> shared_origin;
+  try {
+    shared_origin.resize(view.sphere_count * 4);
+  } catch (const std::bad_alloc&) {
+    return {StatusCode::OutOfMemory, "render: out of memory for per-sphere camera data"};
+  }
+  detail::fill_shared_origin(view, frame.origin, shared_origin.data(), &frame.spheres);
 
   const uint32_t tiles_x = (frame.width + detail::kTileSize - 1) / detail::kTileSize;
   const uint32_t tiles_y = (frame.height + detail::kTileSize - 1) / detail::kTileSize;

@@ -14,6 +14,17 @@ struct RenderSettings {
   bool shadows = true;
 };
 
+/// Per-sphere constants for packets whose rays all start at one point (the
+/// camera): f = origin - centre and k = r² - |f|² + slack, so a packet can
+/// reject a sphere with one dot product and one FMA per lane (see
+/// intersect_nearest_shared_origin). Built once per render.
+struct SharedOriginSpheres {
+  const float* fx = nullptr;
+  const float* fy = nullptr;
+  const float* fz = nullptr;
+  const float* k = nullptr;
+};
+
 /// Primary ray of pixel (x, y): direction = corner + right·(x + 0.5) + down·(y + 0.5),
 /// normalised in the kernel; all rays start at `origin`.
 struct CameraFrame {
@@ -22,10 +33,17 @@ struct CameraFrame {
   float right[3];
   float down[3];
   uint32_t width, height;
+  SharedOriginSpheres spheres;
 };
 
 /// Validates the camera and builds its frame (in double, rounded once).
 Status make_camera_frame(const Camera& camera, CameraFrame* frame);
+
+struct SceneView;
+/// Fills `storage` (4 * sphere_count floats) with the scene's spheres seen
+/// from `origin` and points `out` at it.
+void fill_shared_origin(const SceneView& scene, const float origin[3], float* storage,
+                        SharedOriginSpheres* out);
 
 /// A rectangle of pixels [x0, x1) x [y0, y1).
 struct TileRect {

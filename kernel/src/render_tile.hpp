@@ -21,7 +21,7 @@ inline void render_tile(const detail::SceneView& scene, const detail::CameraFram
     for (uint32_t x = tile.x0; x < tile.x1; x += Block::kCols) {
       const RayPacket<Lane> ray = primary_rays(cam, offsets, x, y, tile.x1, tile.y1);
       HitPacket<Lane> hit = no_hit(ray);
-      intersect_nearest<Method>(scene, ray, hit);
+      intersect_nearest_shared_origin<Method>(scene, cam.spheres, ray, hit);
       Lane packet_shadow_rays(0.f);
       const Vec3<Lane> color = shade<Method>(scene, settings, ray, hit, packet_shadow_rays);
       shadow_count += reduce_add(packet_shadow_rays);

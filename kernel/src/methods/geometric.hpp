@@ -10,6 +10,9 @@
 namespace raypack::RAYPACK_ISA {
 
 struct GeometricMethod {
+  /// No shared-origin skip: this method's own float behaviour is what it is here to show.
+  static constexpr bool kSharedOriginFilter = false;
+
   template <class Lane>
   static MaskOf<Lane> intersect(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
                                 const Lane& tmax, Lane& t) {

@@ -20,6 +20,9 @@ inline Vec3<Lane> normal_from_hit_point(const RayPacket<Lane>& r, const SphereLa
 }
 
 struct NaiveMethod {
+  /// No shared-origin skip: this method's own float behaviour is what it is here to show.
+  static constexpr bool kSharedOriginFilter = false;
+
   template <class Lane>
   static MaskOf<Lane> intersect(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
                                 const Lane& tmax, Lane& t) {

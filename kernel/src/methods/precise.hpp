@@ -13,6 +13,9 @@
 namespace raypack::RAYPACK_ISA {
 
 struct PreciseMethod {
+  /// The shared-origin sphere skip (intersect.hpp) is conservative for this method.
+  static constexpr bool kSharedOriginFilter = true;
+
   template <class Lane>
   static MaskOf<Lane> intersect(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
                                 const Lane& tmax, Lane& t) {
@@ -23,7 +26,7 @@ struct PreciseMethod {
     const Vec3<Lane> fperp = ff - r.dir * fb;
     const Lane f2 = dot(ff, ff);
     const Lane slack = (f2 + xsimd::abs(s.radius2)) * Lane(1.f / 262144.f);
-    if (!any(s.radius2 - dot(fperp, fperp) >= -slack)) return Lane(0.f) != Lane(0.f);
+    if (!any(s.radius2 - dot(fperp, fperp) >= -slack)) return no_lanes<Lane>();
 
     constexpr std::size_t W = kWidth<Lane>;
     alignas(64) float ox[W], oy[W], oz[W], dx[W], dy[W], dz[W], tmin[W], out[W];

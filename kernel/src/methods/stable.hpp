@@ -13,6 +13,9 @@
 namespace raypack::RAYPACK_ISA {
 
 struct StableMethod {
+  /// The shared-origin sphere skip (intersect.hpp) is conservative for this method.
+  static constexpr bool kSharedOriginFilter = true;
+
   /// Lanes whose ray hits the sphere at some t in [r.tmin, tmax); t gets that
   /// nearest such root (the far root when the near one lies before tmin).
   template <class Lane>
@@ -20,7 +23,20 @@ struct StableMethod {
                                 const Lane& tmax, Lane& t) {
     // f from centre to origin; b = f·d is the (negated) distance to the foot point.
     const Vec3<Lane> f = r.org - s.center;
+    {
+      // Cheap conservative rejection first: r² - (|f|² - b²) is the same
+      // discriminant with cancellation, off by a few ulps of |f|² + r² (and by
+      // (|d|² - 1)·b² = O(eps)·|f|²); a slack of 2^-18 of that covers both and
+      // the FMA rounding, so no lane the exact test below accepts is rejected.
+      // With a shared origin (camera rays) f, |f|² and the slack are scalars.
+      const Lane fb = filter_dot(f, r.dir);
+      const Lane f2 = filter_dot(f, f);
+      const Lane slack = (f2 + s.radius2) * Lane(1.f / 262144.f);
+      if (!any(filter_fma(fb, fb, slack - (f2 - s.radius2)) >= Lane(0.f))) return no_lanes<Lane>();
+    }
+    // The exact test, without fused operations so every path agrees bit for bit.
     const Lane b = dot(f, r.dir);
+    const Lane c = dot(f, f) - s.radius2;
     const Vec3<Lane> perp = f - r.dir * b;
     const Lane disc = s.radius2 - dot(perp, perp);
     MaskOf<Lane> hit = disc >= Lane(0.f);
@@ -30,7 +46,6 @@ struct StableMethod {
     using xsimd::copysign;
     using xsimd::sqrt;
     const Lane q = -(b + copysign(sqrt(disc), b));
-    const Lane c = dot(f, f) - s.radius2;
     const Lane t0 = c / q;
     const Lane near_t = select(t0 < q, t0, q);
     const Lane far_t = select(t0 < q, q, t0);
