@@ -36,6 +36,22 @@ inline Vec3<Lane> occlusion_origin(const SphereLanes<Lane>& s, const Vec3<Lane>&
   return p + n * offset;
 }
 
+/// The sphere every hit lane of the packet hit, or -1 if they hit different ones.
+template <class Lane>
+inline int32_t common_hit_id(const HitPacket<Lane>& hit, const MaskOf<Lane>& hit_mask) {
+  constexpr std::size_t W = kWidth<Lane>;
+  alignas(64) float ids[W];
+  store(select(hit_mask, hit.id, Lane(id_bits(-1))), ids);
+  int32_t common = -1;
+  for (std::size_t k = 0; k < W; ++k) {
+    const int32_t id = bits_id(ids[k]);
+    if (id < 0) continue;
+    if (common >= 0 && id != common) return -1;
+    common = id;
+  }
+  return common;
+}
+
 /// Linear RGB of each lane, and the number of occlusion rays cast (in `shadow_rays`).
 template <class Method, class Lane>
 inline Vec3<Lane> shade(const detail::SceneView& s, const detail::RenderSettings& settings,
@@ -44,9 +60,12 @@ inline Vec3<Lane> shade(const detail::SceneView& s, const detail::RenderSettings
   const MaskOf<Lane> hit_mask = is_hit(hit);
   if (!any(hit_mask)) return background;
 
-  // Surface data of the sphere each lane hit (lane 0's sphere stands in for misses).
-  const Lane id = select(hit_mask, hit.id, Lane(id_bits(0)));
-  const SphereLanes<Lane> sphere = gather_sphere(s, id);
+  // Surface data of the sphere each lane hit. Coherent packets mostly hit one
+  // sphere: then a broadcast replaces nine gathers (same values either way).
+  const int32_t uniform_id = common_hit_id(hit, hit_mask);
+  const Lane id = uniform_id >= 0 ? Lane(id_bits(uniform_id)) : select(hit_mask, hit.id, Lane(id_bits(0)));
+  const SphereLanes<Lane> sphere =
+      uniform_id >= 0 ? broadcast_sphere<Lane>(s, std::size_t(uniform_id)) : gather_sphere(s, id);
   const Vec3<Lane> n = Method::normal(ray, sphere, hit.t);
 
   Vec3<Lane> rgb;
@@ -55,7 +74,9 @@ inline Vec3<Lane> shade(const detail::SceneView& s, const detail::RenderSettings
     const Lane value = select(facing > Lane(0.f), facing, Lane(0.f));
     rgb = {value, value, value};
   } else {
-    const Vec3<Lane> albedo = {gather(s.albedo_r, id), gather(s.albedo_g, id), gather(s.albedo_b, id)};
+    const Vec3<Lane> albedo =
+        uniform_id >= 0 ? Vec3<Lane>{Lane(s.albedo_r[uniform_id]), Lane(s.albedo_g[uniform_id]), Lane(s.albedo_b[uniform_id])}
+                        : Vec3<Lane>{gather(s.albedo_r, id), gather(s.albedo_g, id), gather(s.albedo_b, id)};
     Vec3<Lane> irradiance = {Lane(0.f), Lane(0.f), Lane(0.f)};
     Vec3<Lane> origin;
     if (settings.shadows) origin = occlusion_origin(sphere, n);
