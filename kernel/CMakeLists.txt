@@ -8,8 +8,19 @@ endif()
 find_package(xsimd 8 REQUIRED)
 find_package(Threads REQUIRED)
 
-add_library(raypack
+# Shared by default: a C program, a pkg-config build or a language binding
+# links it without knowing raypack is C++ (kernel/cmake/shared_library.cmake).
+option(RAYPACK_SHARED "Build libraypack as a shared library (OFF: static)" ON)
+if(RAYPACK_SHARED)
+  set(RAYPACK_LIBRARY_TYPE SHARED)
+else()
+  set(RAYPACK_LIBRARY_TYPE STATIC)
+endif()
+
+add_library(raypack ${RAYPACK_LIBRARY_TYPE}
+  src/c_api.cpp
   src/scene.cpp
+  src/bvh/build.cpp
   src/render.cpp
   src/stream.cpp
   src/dispatch.cpp
@@ -18,10 +29,14 @@ add_library(raypack
   src/isa/avx2.cpp
   src/isa/avx512.cpp)
 add_library(raypack::raypack ALIAS raypack)
+include(GNUInstallDirs)
 target_include_directories(raypack
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_compile_features(raypack PUBLIC cxx_std_17)
+# raypack.hpp needs C++17: the installed target says so. In a build tree it is
+# not an interface requirement, so a C-only project can add_subdirectory(raypack)
+# (CMake cannot check C++ features in a directory without C++ enabled).
+target_compile_features(raypack PRIVATE cxx_std_17 INTERFACE $<INSTALL_INTERFACE:cxx_std_17>)
 target_compile_options(raypack PRIVATE -Wall -Wextra)
 # xsimd is a private, header-only dependency: public headers expose no xsimd type.
 target_include_directories(raypack SYSTEM PRIVATE ${xsimd_INCLUDE_DIRS})
@@ -47,3 +62,17 @@ set_source_files_properties(src/isa/avx512.cpp PROPERTIES
   # (avx512fintrin.h), not in raypack code.
   COMPILE_OPTIONS "${_isa_common};-mavx2;-mfma;-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw;-mavx512vl;-Wno-maybe-uninitialized;-Wno-uninitialized"
   COMPILE_DEFINITIONS "RAYPACK_ISA=isa_avx512")
+
+# Exported symbols and SONAME, then install rules and the CMake / pkg-config
+# packages. add_subdirectory(raypack) from another project installs nothing
+# unless RAYPACK_INSTALL is set.
+include(cmake/shared_library.cmake)
+if(DEFINED RAYPACK_TOP_LEVEL)
+  set(_raypack_install_default ${RAYPACK_TOP_LEVEL})
+else()
+  set(_raypack_install_default ON)
+endif()
+option(RAYPACK_INSTALL "Generate raypack's install rules" ${_raypack_install_default})
+if(RAYPACK_INSTALL)
+  include(cmake/install.cmake)
+endif()

@@ -12,9 +12,19 @@ target_include_directories(raypack_tooling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(raypack_tooling PUBLIC raypack::raypack PRIVATE nlohmann_json::nlohmann_json PNG::PNG)
 target_compile_options(raypack_tooling PRIVATE -Wall -Wextra)
 
+# The accuracy harness (suite, measurement, report) against the quad reference
+# in tests/reference_quad; the tests in tests/accuracy link it too.
+add_subdirectory(${PROJECT_SOURCE_DIR}/tests/reference_quad ${CMAKE_CURRENT_BINARY_DIR}/reference_quad)
+add_library(raypack_accuracy STATIC accuracy/cases.cpp accuracy/measure.cpp accuracy/report.cpp)
+target_include_directories(raypack_accuracy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/accuracy)
+target_link_libraries(raypack_accuracy PUBLIC raypack_tooling raypack_reference_quad
+                      PRIVATE nlohmann_json::nlohmann_json)
+# No FMA contraction: the harness replicates the kernel's float formulas bit for bit.
+target_compile_options(raypack_accuracy PRIVATE -Wall -Wextra -ffp-contract=off)
+
 if(RAYPACK_BUILD_TOOLS)
-  add_executable(raypack_cli cli/main.cpp cli/render.cpp cli/info.cpp)
+  add_executable(raypack_cli cli/main.cpp cli/render.cpp cli/info.cpp accuracy/accuracy_command.cpp)
   set_target_properties(raypack_cli PROPERTIES OUTPUT_NAME raypack)
-  target_link_libraries(raypack_cli PRIVATE raypack_tooling)
+  target_link_libraries(raypack_cli PRIVATE raypack_tooling raypack_accuracy)
   target_compile_options(raypack_cli PRIVATE -Wall -Wextra)
 endif()

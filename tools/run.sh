@@ -13,3 +13,8 @@ for isa in scalar avx2 avx512; do
     build/tools/raypack render --scene default --isa "$isa" --threads 1 --repeat 9 --no-output
   fi
 done
+# The benchmark suite, short version (about 2 minutes on 2 cores; the full one
+# is `build/bench/raypack_bench --raypack_suite=full`), then its table and charts.
+build/bench/raypack_bench --benchmark_out=build/bench-short.json --benchmark_out_format=json
+python3 tools/bench_table.py build/bench-short.json
+/usr/bin/python3 tools/charts/bench_charts.py build/bench-short.json build/charts

@@ -19,7 +19,7 @@ template <class Method, class Lane>
 inline void intersect_nearest(const detail::SceneView& s, const RayPacket<Lane>& r,
                               HitPacket<Lane>& hit) {
   for (std::size_t i = 0; i < s.sphere_count; ++i) {
-    Lane t;
+    Lane t = hit.t;
     const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), hit.t, t);
     if (any(m)) {
       hit.t = select(m, t, hit.t);
@@ -44,7 +44,7 @@ inline void intersect_nearest_shared_origin(const detail::SceneView& s,
     for (std::size_t i = 0; i < s.sphere_count; ++i) {
       const Lane b = filter_dot(Vec3<Lane>{Lane(shared.fx[i]), Lane(shared.fy[i]), Lane(shared.fz[i])}, r.dir);
       if (!any(filter_fma(b, b, Lane(shared.k[i])) >= Lane(0.f))) continue;
-      Lane t;
+      Lane t = hit.t;
       const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), hit.t, t);
       if (any(m)) {
         hit.t = select(m, t, hit.t);
@@ -61,7 +61,7 @@ inline MaskOf<Lane> occluded_any(const detail::SceneView& s, const RayPacket<Lan
   const MaskOf<Lane> inactive = !active(r);
   MaskOf<Lane> blocked = no_lanes<Lane>();
   for (std::size_t i = 0; i < s.sphere_count; ++i) {
-    Lane t;
+    Lane t = r.tmax;
     const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), r.tmax, t);
     if (any(m)) {
       blocked = blocked || m;

@@ -101,6 +101,13 @@ inline Vec3<Lane> select(const MaskOf<Lane>& m, const Vec3<Lane>& a, const Vec3<
 
 namespace raypack::RAYPACK_ISA {
 
+/// Constants of the conservative sphere filters (stable.hpp, intersect.hpp):
+/// relative slack 2^-18, absolute floor 2^-100, and the |f|² beyond which no
+/// filter rejects (2^100, far from float overflow of any product it forms).
+inline constexpr float kFilterSlack = 1.f / 262144.f;
+inline constexpr float kFilterFloor = 7.888609052210118e-31f;
+inline constexpr float kFilterRange = 1.2676506002282294e30f;
+
 /// a * b + c, fused where the ISA has FMA. Results then differ between paths
 /// in the last bit, so this is only for conservative filters whose margin
 /// covers that (never for a value a kernel returns).

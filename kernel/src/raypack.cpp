@@ -24,6 +24,24 @@ bool parse_method(const std::string& name, Method* method) {
   return false;
 }
 
+const char* accel_name(Accel accel) {
+  switch (accel) {
+    case Accel::Auto: return "auto";
+    case Accel::Brute: return "brute";
+    case Accel::Bvh: return "bvh";
+  }
+  return "unknown";
+}
+
+bool parse_accel(const std::string& name, Accel* accel) {
+  for (Accel a : {Accel::Auto, Accel::Brute, Accel::Bvh})
+    if (name == accel_name(a)) {
+      *accel = a;
+      return true;
+    }
+  return false;
+}
+
 const char* version() { return RAYPACK_VERSION; }
 
 #define RAYPACK_STR2(x) #x

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <system_error>
 #include <thread>
 #include <vector>
@@ -80,8 +81,11 @@ void fill_shared_origin(const SceneView& s, const float origin[3], float* storag
     fz[i] = origin[2] - s.cz[i];
     const double f2 = double(fx[i]) * fx[i] + double(fy[i]) * fy[i] + double(fz[i]) * fz[i];
     const double r2 = double(s.radius2[i]);
-    // Slack of 2^-18 (|f|² + r²): far above the float errors of the exact test.
-    k[i] = float(r2 - f2 + (f2 + std::fabs(r2)) * (1.0 / 262144.0));
+    // Slack of 2^-18 (|f|² + r²) + 2^-100: far above the float errors of the
+    // exact test, as in StableMethod's own filter; beyond |f|² = 2^100 (where
+    // float products could overflow) k = inf, so the filter never rejects.
+    k[i] = f2 < 0x1p100 ? float(r2 - f2 + (f2 + std::fabs(r2)) * 0x1p-18 + 0x1p-100)
+                        : std::numeric_limits<float>::infinity();
   }
   *out = {fx, fy, fz, k};
 }
@@ -97,7 +101,13 @@ Status render(const Scene& scene, const Camera& camera, const RenderOptions& opt
   Isa isa;
   if (Status s = resolve_isa(options.isa, &isa); !s.ok()) return s;
   const detail::IsaKernels& k = detail::kernels(isa);
-  const detail::SceneView view = detail::view_of(scene.data());
+  if (int(options.accel) < 0 || int(options.accel) > int(Accel::Bvh))
+    return {StatusCode::InvalidArgument, "render: options.accel " + std::to_string(int(options.accel)) + " is unknown"};
+  const detail::SceneView view = detail::view_of(scene.data(), options.accel);
+  if (int(options.method) < 0 || int(options.method) > int(Method::Precise))
+    return {StatusCode::InvalidArgument, "render: options.method " + std::to_string(int(options.method)) + " is unknown"};
+  if (int(options.shading) < 0 || int(options.shading) > int(Shading::Facing))
+    return {StatusCode::InvalidArgument, "render: options.shading " + std::to_string(int(options.shading)) + " is unknown"};
   const detail::RenderSettings settings{options.method, options.shading, options.shadows};
   std::vector<float> shared_origin;
   try {

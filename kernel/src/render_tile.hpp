@@ -2,8 +2,10 @@
 // nearest hit, shading (with occlusion rays), written into the framebuffer.
 #pragma once
 
+#include <algorithm>
+
 #include "camera_rays.hpp"
-#include "intersect.hpp"
+#include "accel.hpp"
 #include "shade.hpp"
 
 namespace raypack::RAYPACK_ISA {
@@ -21,16 +23,22 @@ inline void render_tile(const detail::SceneView& scene, const detail::CameraFram
     for (uint32_t x = tile.x0; x < tile.x1; x += Block::kCols) {
       const RayPacket<Lane> ray = primary_rays(cam, offsets, x, y, tile.x1, tile.y1);
       HitPacket<Lane> hit = no_hit(ray);
-      intersect_nearest_shared_origin<Method>(scene, cam.spheres, ray, hit);
+      trace_nearest_camera<Method>(scene, cam.spheres, ray, hit);
       Lane packet_shadow_rays(0.f);
       const Vec3<Lane> color = shade<Method>(scene, settings, ray, hit, packet_shadow_rays);
       shadow_count += reduce_add(packet_shadow_rays);
       store(color.x, r), store(color.y, g), store(color.z, b);
-      for (std::size_t k = 0; k < W; ++k) {
-        const uint32_t px = x + uint32_t(k % Block::kCols), py = y + uint32_t(k / Block::kCols);
-        if (px >= tile.x1 || py >= tile.y1) continue;
-        float* out = rgb + (std::size_t(py) * cam.width + px) * 3;
-        out[0] = r[k], out[1] = g[k], out[2] = b[k];
+      // SoA lanes to interleaved RGB, a block row at a time; edge blocks clip.
+      const uint32_t cols = std::min(Block::kCols, tile.x1 - x);
+      const uint32_t rows = std::min(Block::kRows, tile.y1 - y);
+      for (uint32_t row = 0; row < rows; ++row) {
+        float* out = rgb + (std::size_t(y + row) * cam.width + x) * 3;
+        const std::size_t k0 = std::size_t(row) * Block::kCols;
+        for (uint32_t col = 0; col < cols; ++col) {
+          out[3 * col + 0] = r[k0 + col];
+          out[3 * col + 1] = g[k0 + col];
+          out[3 * col + 2] = b[k0 + col];
+        }
       }
     }
   }

@@ -24,12 +24,13 @@ void AlignedAllocator<T>::deallocate(T* p, std::size_t) noexcept {
 }
 template struct AlignedAllocator<float>;
 
-SceneView view_of(const SceneData& d) {
+SceneView view_of(const SceneData& d, Accel accel) {
+  const Bvh* bvh = d.bvh && uses_bvh(accel, d.sphere_count) ? d.bvh.get() : nullptr;
   return SceneView{d.sphere_count, d.padded_count, d.cx.data(), d.cy.data(), d.cz.data(),
                    d.radius.data(), d.radius2.data(), d.inv_radius.data(), d.albedo_r.data(),
                    d.albedo_g.data(), d.albedo_b.data(), d.light_count, d.light_x.data(),
                    d.light_y.data(), d.light_z.data(), d.radiance_r.data(), d.radiance_g.data(),
-                   d.radiance_b.data(), {d.background[0], d.background[1], d.background[2]}};
+                   d.radiance_b.data(), {d.background[0], d.background[1], d.background[2]}, bvh};
 }
 
 }  // namespace detail
@@ -75,8 +76,9 @@ Status Scene::add_spheres(std::size_t count, const float* cx, const float* cy, c
     for (int k = 0; k < 3; ++k)
       if (!std::isfinite(arrays[k][i]))
         return invalid(where + names[k] + " is " + describe(arrays[k][i]) + " (must be finite)");
-    if (!std::isfinite(radius[i]) || !(radius[i] > 0.f))
-      return invalid(where + "radius is " + describe(radius[i]) + " (must be finite and > 0)");
+    // r² and 1/r must be normal floats, or the kernels' r² underflows to 0 or overflows.
+    if (!(radius[i] >= kMinRadius && radius[i] <= kMaxRadius))
+      return invalid(where + "radius is " + describe(radius[i]) + " (must be in [1e-18, 1e18])");
     for (int k = 0; k < 3; ++k)
       if (albedo[k] != nullptr && (!std::isfinite(albedo[k][i]) || albedo[k][i] < 0.f))
         return invalid(where + "albedo[" + std::to_string(k) + "] is " + describe(albedo[k][i]) +
@@ -175,6 +177,12 @@ Status Scene::commit() {
     d.radiance_r[i] = float(double(l.intensity) * l.color[0] * kInvPi);
     d.radiance_g[i] = float(double(l.intensity) * l.color[1] * kInvPi);
     d.radiance_b[i] = float(double(l.intensity) * l.color[2] * kInvPi);
+  }
+  try {
+    if (n > 0) d.bvh = detail::build_bvh(n, d.cx.data(), d.cy.data(), d.cz.data(), d.radius.data(),
+                                         d.radius2.data(), d.inv_radius.data());
+  } catch (const std::bad_alloc&) {
+    return {StatusCode::OutOfMemory, "commit: out of memory building the BVH over " + std::to_string(n) + " spheres"};
   }
   d.sphere_count = n;
   d.padded_count = padded;

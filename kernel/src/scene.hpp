@@ -4,8 +4,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
+#include "bvh/bvh.hpp"
 #include "raypack/raypack.hpp"
 
 namespace raypack::detail {
@@ -45,6 +47,8 @@ struct SceneData {
   // Lights: L = -normalize(direction), and radiance = intensity * colour / pi.
   std::size_t light_count = 0;
   FloatArray light_x, light_y, light_z, radiance_r, radiance_g, radiance_b;
+  // Built by commit() for any non-empty scene (Accel decides per call whether it is used).
+  std::unique_ptr<Bvh> bvh;
 };
 
 /// Read-only view the ISA kernels get (plain pointers, no allocator types).
@@ -57,8 +61,10 @@ struct SceneView {
   const float *light_x, *light_y, *light_z;
   const float *radiance_r, *radiance_g, *radiance_b;
   float background[3];
+  const Bvh* bvh;  ///< null: brute force
 };
 
-SceneView view_of(const SceneData& data);
+/// The view for one call; `accel` decides whether it carries the BVH.
+SceneView view_of(const SceneData& data, Accel accel = Accel::Auto);
 
 }  // namespace raypack::detail

@@ -49,10 +49,27 @@ Status prepare(const char* call, const Scene& scene, Isa isa, Method method, std
   return check_rays(call, count, rays);
 }
 
+Status check_accel(const char* call, Accel accel) {
+  if (int(accel) < 0 || int(accel) > int(Accel::Bvh))
+    return invalid(std::string(call) + ": accel " + std::to_string(int(accel)) + " is unknown");
+  return {};
+}
+
 }  // namespace
 
 Status intersect(const Scene& scene, Isa isa, Method method, std::size_t count,
                  const RayStream& rays, const HitStream& hits) {
+  return intersect(scene, isa, method, Accel::Auto, count, rays, hits);
+}
+
+Status occluded(const Scene& scene, Isa isa, Method method, std::size_t count,
+                const RayStream& rays, uint8_t* occluded) {
+  return raypack::occluded(scene, isa, method, Accel::Auto, count, rays, occluded);
+}
+
+Status intersect(const Scene& scene, Isa isa, Method method, Accel accel, std::size_t count,
+                 const RayStream& rays, const HitStream& hits) {
+  if (Status s = check_accel("intersect", accel); !s.ok()) return s;
   Isa chosen;
   if (Status s = prepare("intersect", scene, isa, method, count, &rays, &chosen); !s.ok()) return s;
   if (hits.t == nullptr) return invalid("intersect: hits.t is null");
@@ -61,17 +78,18 @@ Status intersect(const Scene& scene, Isa isa, Method method, std::size_t count,
   if (normals != 0 && normals != 3)
     return invalid("intersect: hits.ng_x, ng_y and ng_z must be all null or all set");
   if (count == 0) return {};
-  detail::kernels(chosen).intersect_stream(detail::view_of(scene.data()), method, 0, count, rays, hits);
+  detail::kernels(chosen).intersect_stream(detail::view_of(scene.data(), accel), method, 0, count, rays, hits);
   return {};
 }
 
-Status occluded(const Scene& scene, Isa isa, Method method, std::size_t count,
+Status occluded(const Scene& scene, Isa isa, Method method, Accel accel, std::size_t count,
                 const RayStream& rays, uint8_t* occluded) {
+  if (Status s = check_accel("occluded", accel); !s.ok()) return s;
   Isa chosen;
   if (Status s = prepare("occluded", scene, isa, method, count, &rays, &chosen); !s.ok()) return s;
   if (occluded == nullptr) return invalid("occluded: occluded is null");
   if (count == 0) return {};
-  detail::kernels(chosen).occluded_stream(detail::view_of(scene.data()), method, 0, count, rays, occluded);
+  detail::kernels(chosen).occluded_stream(detail::view_of(scene.data(), accel), method, 0, count, rays, occluded);
   return {};
 }
 

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <limits>
 
-#include "intersect.hpp"
+#include "accel.hpp"
 
 namespace raypack::RAYPACK_ISA {
 
@@ -64,7 +64,7 @@ inline void intersect_stream(const detail::SceneView& scene, std::size_t begin, 
     Lane length;
     const RayPacket<Lane> ray = load_stream_packet(rays, i, n, length);
     HitPacket<Lane> hit = no_hit(ray);
-    intersect_nearest<Method>(scene, ray, hit);
+    trace_nearest<Method>(scene, ray, hit);
     const MaskOf<Lane> hit_mask = is_hit(hit);
     store_stream(select(hit_mask, hit.t / length, inf), hits.t, i, n);
     alignas(64) float ids[W];
@@ -91,7 +91,7 @@ inline void occluded_stream(const detail::SceneView& scene, std::size_t begin, s
     const std::size_t n = std::min(W, end - i);
     Lane length;
     const RayPacket<Lane> ray = load_stream_packet(rays, i, n, length);
-    const MaskOf<Lane> blocked = occluded_any<Method>(scene, ray);
+    const MaskOf<Lane> blocked = trace_occluded<Method>(scene, ray);
     alignas(64) float flags[W];
     store(select(blocked, Lane(1.f), Lane(0.f)), flags);
     for (std::size_t k = 0; k < n; ++k) occluded[i + k] = flags[k] != 0.f;

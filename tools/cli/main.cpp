@@ -13,6 +13,7 @@ void usage(FILE* out) {
                "commands:\n"
                "  render   render a scene to PNG or PFM and print rays per second\n"
                "  info     show the CPU's SIMD paths, the one auto-dispatch picks, and versions\n"
+               "  accuracy measure every method and ISA against a quad-precision reference\n"
                "\n"
                "Run 'raypack <command> --help' for the options of a command.\n");
 }
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   const Args args(argv + 2, argv + argc);
   if (command == "render") return run_render(args);
   if (command == "info") return run_info(args);
+  if (command == "accuracy") return run_accuracy(args);
   std::fprintf(stderr, "raypack: unknown command '%s'\n\n", command.c_str());
   usage(stderr);
   return kExitBadInput;

@@ -2,7 +2,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <thread>
 #include <vector>
+
+#include <unistd.h>
 
 #include "../image/image_file.hpp"
 #include "../scenes/scene_file.hpp"
@@ -25,6 +28,7 @@ void render_usage(FILE* out) {
                "  --method M           stable|naive|geometric|precise (default stable)\n"
                "  --shading S          lambert|facing (default lambert)\n"
                "  --no-shadows         no occlusion rays\n"
+               "  --accel A            brute|bvh|auto (default auto: BVH above a measured sphere count)\n"
                "  --threads N          worker threads (default 0: all cores)\n"
                "  --repeat N           render N times, report the median time (default 1)\n"
                "  --seed S             seed of random-N and points-N (default 1)\n",
@@ -81,6 +85,8 @@ int run_render(const Args& args) {
     } else if (a == "--shading") {
       if (!value(&v) || (v != "lambert" && v != "facing")) return bad("--shading must be lambert or facing, got '" + v + "'");
       options.shading = v == "facing" ? Shading::Facing : Shading::Lambert;
+    } else if (a == "--accel") {
+      if (!value(&v) || !parse_accel(v, &options.accel)) return bad("--accel must be brute, bvh or auto, got '" + v + "'");
     } else if (a == "--no-shadows") {
       options.shadows = false;
     } else if (!a.empty() && a[0] == '-') {
@@ -119,9 +125,9 @@ int run_render(const Args& args) {
   for (unsigned long r = 0; r < repeat; ++r) {
     if (Status s = render(scene, desc.camera, options, rgb.data(), &stats); !s.ok()) return bad(s.message);
     seconds.push_back(stats.seconds);
-    if (repeat > 4 && (r + 1) % std::max(1ul, repeat / 4) == 0)
-      std::fprintf(stderr, "  %lu/%lu renders\r", r + 1, repeat);
+    if (repeat > 4 && isatty(2)) std::fprintf(stderr, "  render %lu/%lu\r", r + 1, repeat);
   }
+  if (repeat > 4 && isatty(2)) std::fprintf(stderr, "%20s\r", "");
   std::sort(seconds.begin(), seconds.end());
   const double median = seconds[seconds.size() / 2];
   if (!output.empty() && !write_image(output, rgb.data(), desc.camera.width, desc.camera.height, &error)) {
@@ -129,11 +135,13 @@ int run_render(const Args& args) {
     return kExitFailure;
   }
   const double total = double(stats.primary_rays + stats.shadow_rays);
+  const unsigned threads_used = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
   std::printf("%s: %zu spheres, %zu lights, %ux%u, %s/%s%s, %s, %u thread%s\n", desc.name.c_str(),
               scene.sphere_count(), scene.light_count(), desc.camera.width, desc.camera.height,
               isa_name(stats.isa), method_name(options.method), options.shadows ? "" : " (no shadows)",
               options.shading == Shading::Facing ? "facing ratio" : "lambert",
-              options.threads ? options.threads : 0u, options.threads == 1 ? "" : "s (0 = all cores)");
+              threads_used, threads_used == 1 ? "" : "s");
+  std::printf("  accel %s\n", accel_name(options.accel));
   std::printf("  time %.3f ms (median of %lu)  primary %llu rays  shadow %llu rays\n", median * 1e3, repeat,
               (unsigned long long)stats.primary_rays, (unsigned long long)stats.shadow_rays);
   std::printf("  %.1f Mrays/s primary, %.1f Mrays/s primary+shadow\n", stats.primary_rays / median * 1e-6,

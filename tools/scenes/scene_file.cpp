@@ -148,7 +148,8 @@ bool parse_scene_json(const std::string& text, SceneDesc* desc, std::string* err
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for numbers beyond double (1e400).
     *error = std::string("not valid JSON: ") + e.what();
     return false;
   }

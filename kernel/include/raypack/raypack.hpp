@@ -25,6 +25,11 @@ enum class Isa : int { Auto = 0, Scalar = 1, Avx2 = 2, Avx512 = 3 };
 /// what each costs and where each fails.
 enum class Method : int { Stable = 0, Naive = 1, Geometric = 2, Precise = 3 };
 
+/// Acceleration structure for intersection. Auto uses the BVH above a
+/// measured sphere count (brute force is faster for a handful of spheres);
+/// Brute and Bvh force one. Both give bit-identical hits.
+enum class Accel : int { Auto = 0, Brute = 1, Bvh = 2 };
+
 /// Surface shading: Lambert (albedo / pi * intensity * colour * max(0, N.L),
 /// summed over lights) or the facing ratio max(0, -N.D).
 enum class Shading : int { Lambert = 0, Facing = 1 };
@@ -47,6 +52,9 @@ struct Status {
 
 /// Default surface albedo: the average reflectance of real-world surfaces.
 inline constexpr float kDefaultAlbedo = 0.18f;
+/// Radii outside [kMinRadius, kMaxRadius] are rejected: r² must stay a normal float.
+inline constexpr float kMinRadius = 1e-18f;
+inline constexpr float kMaxRadius = 1e18f;
 
 struct Sphere {
   float center[3] = {0.f, 0.f, 0.f};
@@ -86,7 +94,7 @@ class Scene {
   Scene& operator=(const Scene&) = delete;
 
   /// Adds `count` spheres from SoA arrays. Albedo pointers may be null (0.18).
-  /// Centres must be finite, radii finite and > 0, albedos finite and >= 0.
+  /// Centres must be finite, radii in [kMinRadius, kMaxRadius], albedos finite and >= 0.
   Status add_spheres(std::size_t count, const float* cx, const float* cy, const float* cz,
                      const float* radius, const float* albedo_r = nullptr,
                      const float* albedo_g = nullptr, const float* albedo_b = nullptr);
@@ -113,6 +121,7 @@ struct RenderOptions {
   Shading shading = Shading::Lambert;
   bool shadows = true;   ///< one occlusion ray per shaded point and light
   unsigned threads = 0;  ///< 0: all cores
+  Accel accel = Accel::Auto;
 };
 
 struct RenderStats {
@@ -155,6 +164,11 @@ Status intersect(const Scene& scene, Isa isa, Method method, std::size_t count,
 /// occluded[i] = 1 where any sphere lies in [tnear, tfar] of ray i, else 0.
 Status occluded(const Scene& scene, Isa isa, Method method, std::size_t count,
                 const RayStream& rays, uint8_t* occluded);
+/// As above with the acceleration structure chosen (the overloads without it use Auto).
+Status intersect(const Scene& scene, Isa isa, Method method, Accel accel, std::size_t count,
+                 const RayStream& rays, const HitStream& hits);
+Status occluded(const Scene& scene, Isa isa, Method method, Accel accel, std::size_t count,
+                const RayStream& rays, uint8_t* occluded);
 
 /// True if the CPU and OS can run the path (Auto and Scalar always).
 bool isa_supported(Isa isa);
@@ -166,6 +180,9 @@ const char* isa_name(Isa isa);
 /// Parses "scalar", "avx2", "avx512" or "auto"; false if unknown.
 bool parse_isa(const std::string& name, Isa* isa);
 const char* method_name(Method method);
+const char* accel_name(Accel accel);
+/// Parses "auto", "brute" or "bvh"; false if unknown.
+bool parse_accel(const std::string& name, Accel* accel);
 bool parse_method(const std::string& name, Method* method);
 /// SIMD width of a path: 1, 8 or 16.
 unsigned isa_width(Isa isa);

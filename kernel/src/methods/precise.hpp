@@ -45,15 +45,22 @@ struct PreciseMethod {
       const D radius = load_as_double<D>(rad + p);
       const D t_lo = load_as_double<D>(tmin + p);
       // The stable method's steps, in double (f = o - c is exact or nearly so).
+      // The float direction is unit only to a few 2^-24, which alone moves t
+      // by an ulp: keep a = d·d, roots of a t² + 2 b t + c with
+      // b² - a c = a (r² - |perp|²), perp = f - d b / a. Directions reach the
+      // kernels normalised, so 1/a = 2 - a to (1 - a)² < 2^-40: no division.
       const Vec3<D> f = o - c;
+      const D a = dot(d, d);
+      const D inv_a = D(2.0) - a;
       const D b = dot(f, d);
-      const Vec3<D> perp = f - d * b;
+      const Vec3<D> perp = f - d * (b * inv_a);
       const D disc = radius * radius - dot(perp, perp);
       using xsimd::copysign;
       using xsimd::sqrt;
-      const D root = sqrt(select(disc >= D(0.0), disc, D(0.0)));
-      const D q = -(b + copysign(root, b));
-      const D t0 = (dot(f, f) - radius * radius) / q;
+      const D root = sqrt(select(disc >= D(0.0), disc, D(0.0)) * a);
+      const D big = -(b + copysign(root, b));
+      const D q = big * inv_a;
+      const D t0 = (dot(f, f) - radius * radius) / big;
       const D near_t = select(t0 < q, t0, q);
       const D far_t = select(t0 < q, q, t0);
       const D chosen = select(near_t >= t_lo, near_t, far_t);
@@ -81,11 +88,12 @@ struct PreciseMethod {
       const Vec3<D> c = {load_as_double<D>(cx + p), load_as_double<D>(cy + p), load_as_double<D>(cz + p)};
       const D radius = load_as_double<D>(rad + p);
       const Vec3<D> f = o - c;
-      const D b = dot(f, d);
+      const D inv_a = D(2.0) - dot(d, d);  // 1 / |d|², as in intersect
+      const D b = dot(f, d) * inv_a;
       const Vec3<D> perp = f - d * b;
       const D disc = radius * radius - dot(perp, perp);
       using xsimd::sqrt;
-      const D root = sqrt(select(disc > D(0.0), disc, D(0.0)));
+      const D root = sqrt(select(disc > D(0.0), disc, D(0.0)) * inv_a);
       const D along = select(load_as_double<D>(th + p) + b < D(0.0), -root, root);
       const Vec3<D> n = perp + d * along;
       const D len = sqrt(dot(n, n));

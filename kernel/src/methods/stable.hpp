@@ -26,13 +26,16 @@ struct StableMethod {
     {
       // Cheap conservative rejection first: r² - (|f|² - b²) is the same
       // discriminant with cancellation, off by a few ulps of |f|² + r² (and by
-      // (|d|² - 1)·b² = O(eps)·|f|²); a slack of 2^-18 of that covers both and
-      // the FMA rounding, so no lane the exact test below accepts is rejected.
-      // With a shared origin (camera rays) f, |f|² and the slack are scalars.
+      // (|d|² - 1)·b² = O(eps)·|f|²); a slack of 2^-18 of that (at least
+      // 2^-100, for denormal inputs) covers both and the FMA rounding, so no
+      // lane the exact test below accepts is rejected. Where |f|² could
+      // overflow (>= 2^100) the filter passes and the exact test decides.
       const Lane fb = filter_dot(f, r.dir);
       const Lane f2 = filter_dot(f, f);
-      const Lane slack = (f2 + s.radius2) * Lane(1.f / 262144.f);
-      if (!any(filter_fma(fb, fb, slack - (f2 - s.radius2)) >= Lane(0.f))) return no_lanes<Lane>();
+      const Lane slack = filter_fma(f2 + s.radius2, Lane(kFilterSlack), Lane(kFilterFloor));
+      const MaskOf<Lane> maybe = (filter_fma(fb, fb, slack - (f2 - s.radius2)) >= Lane(0.f)) ||
+                                 !(f2 < Lane(kFilterRange));
+      if (!any(maybe)) return no_lanes<Lane>();
     }
     // The exact test, without fused operations so every path agrees bit for bit.
     const Lane b = dot(f, r.dir);

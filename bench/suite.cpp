@@ -1,0 +1,51 @@
+// The short and full suites: which scenes, methods and thread counts run.
+#include "suite.hpp"
+
+namespace raypack::bench {
+namespace {
+
+SuiteConfig g_suite = make_suite(SuiteSize::Short);
+
+}  // namespace
+
+SuiteConfig make_suite(SuiteSize size) {
+  SuiteConfig c;
+  c.size = size;
+  c.thread_counts = {1};
+  if (all_cores() > 1) c.thread_counts.push_back(all_cores());
+  if (size == SuiteSize::Short) {
+    c.render_scenes = {"random-1", "random-64", "points-512", "default"};
+    c.method_scenes = {"default"};
+    c.stream_scenes = {"random-256"};
+    c.max_frame_seconds = 3.0;
+  } else {
+    // 65,536 and 1,048,576 spheres run through the BVH (raypack's and Embree's);
+    // brute force is O(spheres) and is marked "needs BVH" where it does not fit.
+    c.render_scenes = {"random-1",    "random-8",     "random-64",      "random-256", "random-512",
+                       "random-4096", "random-65536", "random-1048576", "points-512", "default"};
+    c.method_scenes = {"random-64", "random-256", "points-512", "default"};
+    c.stream_scenes = {"random-1",   "random-8",    "random-64",   "random-256",
+                       "random-512", "random-4096", "random-65536"};
+    c.max_frame_seconds = 12.0;
+  }
+  return c;
+}
+
+const SuiteConfig& suite() { return g_suite; }
+void set_suite(const SuiteConfig& config) { g_suite = config; }
+
+unsigned all_cores() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n == 0 ? 1 : n;
+}
+
+std::string bench_name(const std::string& family, const std::string& impl, const std::string& variant,
+                       const std::string& scene, unsigned threads) {
+  return family + "/" + impl + "/" + variant + "/" + scene + "/threads:" + std::to_string(threads);
+}
+
+double estimated_seconds(double rays, double spheres, double tests_per_second) {
+  return rays * spheres / tests_per_second;
+}
+
+}  // namespace raypack::bench

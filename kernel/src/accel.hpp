@@ -1,0 +1,39 @@
+// The one place the kernels choose brute force or the BVH: the scene view
+// carries a BVH pointer when the scene's acceleration choice is the BVH.
+#pragma once
+
+#include "bvh/traverse.hpp"
+#include "intersect.hpp"
+
+namespace raypack::RAYPACK_ISA {
+
+/// Nearest hit, same contract as intersect_nearest.
+template <class Method, class Lane>
+inline void trace_nearest(const detail::SceneView& s, const RayPacket<Lane>& r, HitPacket<Lane>& hit) {
+  if (s.bvh != nullptr) {
+    bvh_nearest<Method>(*s.bvh, r, hit);
+  } else {
+    intersect_nearest<Method>(s, r, hit);
+  }
+}
+
+/// Nearest hit of camera packets: the brute-force path uses the renderer's
+/// shared-origin sphere constants (intersect_nearest_shared_origin).
+template <class Method, class Lane>
+inline void trace_nearest_camera(const detail::SceneView& s, const detail::SharedOriginSpheres& shared,
+                                 const RayPacket<Lane>& r, HitPacket<Lane>& hit) {
+  if (s.bvh != nullptr) {
+    bvh_nearest<Method>(*s.bvh, r, hit);
+  } else {
+    intersect_nearest_shared_origin<Method>(s, shared, r, hit);
+  }
+}
+
+/// Any hit, same contract as occluded_any.
+template <class Method, class Lane>
+inline MaskOf<Lane> trace_occluded(const detail::SceneView& s, const RayPacket<Lane>& r) {
+  if (s.bvh != nullptr) return bvh_occluded<Method>(*s.bvh, r);
+  return occluded_any<Method>(s, r);
+}
+
+}  // namespace raypack::RAYPACK_ISA

@@ -1,0 +1,264 @@
+// Binned-SAH build of the 8-wide sphere BVH: each node takes the child with the
+// largest surface area and splits it until it has 8 children or every child
+// would rather be a leaf (as Embree's BVH8 builders do). One thread, so the
+// tree depends only on the spheres.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "bvh.hpp"
+
+namespace raypack::detail {
+namespace {
+
+constexpr int kBins = 16;
+/// SAH cost of one box test relative to one sphere test. A node tests its 8
+/// boxes in one go, so a child costs much less than a binary node would.
+constexpr float kTraversalCost = 0.6f;
+/// Past this node depth splits are object medians, which bound the depth.
+constexpr std::size_t kSahDepthLimit = 48;
+/// Leaves this small are not split further just to fill a node's free slots.
+constexpr uint32_t kSlotLeaf = 2;
+
+/// A sphere during the build: its outward-rounded box and scene index.
+struct Prim {
+  float lo[3];
+  uint32_t id;
+  float hi[3];
+  float pad;
+  /// Twice the box centre (lo + hi): binning only needs an order.
+  float centroid2(int axis) const { return lo[axis] + hi[axis]; }
+};
+
+struct Box {
+  float lo[3] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
+                 std::numeric_limits<float>::infinity()};
+  float hi[3] = {-std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+                 -std::numeric_limits<float>::infinity()};
+  void grow(const float* plo, const float* phi) {
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], plo[k]), hi[k] = std::max(hi[k], phi[k]);
+  }
+  void grow(const Box& b) { grow(b.lo, b.hi); }
+  void grow_point(int k, float v) { lo[k] = std::min(lo[k], v), hi[k] = std::max(hi[k], v); }
+  /// Half the surface area, in double: huge boxes must not overflow to inf.
+  double half_area() const {
+    const double x = double(hi[0]) - lo[0], y = double(hi[1]) - lo[1], z = double(hi[2]) - lo[2];
+    return x * y + y * z + z * x;
+  }
+};
+
+/// A range of prims with its box and the bounds of its centroids.
+struct Range {
+  uint32_t begin, end;
+  Box box, centroids;
+  uint32_t size() const { return end - begin; }
+};
+
+/// How a range splits: bins [0, bin) of `axis` go left. axis < 0: no split found.
+struct Split {
+  int axis = -1;
+  int bin = 0;
+  double cost = std::numeric_limits<double>::infinity();  ///< relative to the range's area
+};
+
+class Builder {
+ public:
+  Builder(std::vector<Prim>& prims, Bvh& bvh) : prims_(prims), bvh_(bvh) {}
+
+  Range whole() const {
+    Range r{0, uint32_t(prims_.size()), {}, {}};
+    bounds(r);
+    return r;
+  }
+
+  struct Child {
+    Range range;
+    Split split;
+    bool leaf;
+  };
+
+  /// The root node: always a node, even over a single leaf.
+  void build_root(const Range& range) { build_node(make_child(range, 0), 0); }
+
+ private:
+  uint32_t build_node(const Child& first, std::size_t depth);
+
+  void bounds(Range& r) const {
+    for (uint32_t i = r.begin; i < r.end; ++i) {
+      const Prim& p = prims_[i];
+      r.box.grow(p.lo, p.hi);
+      for (int k = 0; k < 3; ++k) r.centroids.grow_point(k, p.centroid2(k));
+    }
+  }
+
+  Split find_split(const Range& r, std::size_t depth) const;
+  void apply_split(const Range& r, const Split& s, Range& left, Range& right);
+  Child make_child(const Range& r, std::size_t depth) const {
+    Child c{r, find_split(r, depth), false};
+    // SAH: a leaf costs one sphere test per sphere; a split costs a box test
+    // plus its children weighted by the chance of entering them.
+    c.leaf = r.size() == 1 || (r.size() <= kBvhMaxLeaf && double(r.size()) <= c.split.cost);
+    return c;
+  }
+  /// Whether a child may still be split to fill a free slot of its node: a
+  /// slot costs nothing (the 8 boxes are tested in one go), a sphere test does.
+  static bool fills_slot(const Child& c) { return c.range.size() > 1 && (!c.leaf || c.range.size() > kSlotLeaf); }
+  uint32_t emit_leaf(const Range& r) {
+    const uint32_t first = uint32_t(bvh_.spheres.size());
+    for (uint32_t i = r.begin; i < r.end; ++i) bvh_.spheres.push_back(BvhSphere{0, 0, 0, 0, 0, 0, int32_t(prims_[i].id), 0});
+    return BvhRef::leaf(first, r.size());
+  }
+
+  std::vector<Prim>& prims_;
+  Bvh& bvh_;
+};
+
+Split Builder::find_split(const Range& r, std::size_t depth) const {
+  Split best;
+  if (r.size() < 2) return best;
+  if (depth > kSahDepthLimit) {
+    // Object median on the widest centroid axis; axis with bin < 0 marks it.
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (r.centroids.hi[k] - r.centroids.lo[k] > r.centroids.hi[axis] - r.centroids.lo[axis]) axis = k;
+    return Split{axis, -1, kTraversalCost + double(r.size())};
+  }
+  struct Bin {
+    Box box;
+    uint32_t count = 0;
+  };
+  Bin bins[3][kBins];
+  float scale[3];
+  for (int k = 0; k < 3; ++k) {
+    const float extent = r.centroids.hi[k] - r.centroids.lo[k];
+    scale[k] = extent > 0.f ? float(kBins) * (1.f - 1.f / 1024.f) / extent : 0.f;
+  }
+  for (uint32_t i = r.begin; i < r.end; ++i) {
+    const Prim& p = prims_[i];
+    for (int k = 0; k < 3; ++k) {
+      const int b = std::min(kBins - 1, int((p.centroid2(k) - r.centroids.lo[k]) * scale[k]));
+      bins[k][b].box.grow(p.lo, p.hi);
+      ++bins[k][b].count;
+    }
+  }
+  const double inv_area = 1.0 / std::max(r.box.half_area(), 1e-300);
+  for (int k = 0; k < 3; ++k) {
+    if (scale[k] == 0.f) continue;
+    double right_cost[kBins];
+    Box acc;
+    uint32_t n = 0;
+    for (int b = kBins - 1; b > 0; --b) {
+      acc.grow(bins[k][b].box);
+      n += bins[k][b].count;
+      right_cost[b] = n == 0 ? 0.0 : acc.half_area() * n;
+    }
+    Box left;
+    uint32_t nl = 0;
+    for (int b = 1; b < kBins; ++b) {
+      left.grow(bins[k][b - 1].box);
+      nl += bins[k][b - 1].count;
+      if (nl == 0 || nl == r.size()) continue;
+      const double cost = kTraversalCost + (left.half_area() * nl + right_cost[b]) * inv_area;
+      if (cost < best.cost) best = Split{k, b, cost};
+    }
+  }
+  if (best.axis < 0) best = Split{0, -1, kTraversalCost + double(r.size())};  // all centroids equal
+  return best;
+}
+
+void Builder::apply_split(const Range& r, const Split& s, Range& left, Range& right) {
+  uint32_t mid;
+  if (s.bin < 0) {
+    // Median by centroid (ties broken by scene index, so the order is fixed).
+    mid = r.begin + r.size() / 2;
+    const int k = s.axis;
+    std::nth_element(prims_.begin() + r.begin, prims_.begin() + mid, prims_.begin() + r.end,
+                     [k](const Prim& a, const Prim& b) {
+                       const float ca = a.centroid2(k), cb = b.centroid2(k);
+                       return ca < cb || (ca == cb && a.id < b.id);
+                     });
+  } else {
+    const int k = s.axis;
+    const float lo = r.centroids.lo[k];
+    const float extent = r.centroids.hi[k] - lo;
+    const float scale = float(kBins) * (1.f - 1.f / 1024.f) / extent;
+    auto it = std::partition(prims_.begin() + r.begin, prims_.begin() + r.end, [&](const Prim& p) {
+      return std::min(kBins - 1, int((p.centroid2(k) - lo) * scale)) < s.bin;
+    });
+    mid = uint32_t(it - prims_.begin());
+  }
+  left = Range{r.begin, mid, {}, {}};
+  right = Range{mid, r.end, {}, {}};
+  bounds(left);
+  bounds(right);
+}
+
+uint32_t Builder::build_node(const Child& first, std::size_t depth) {
+  const uint32_t index = uint32_t(bvh_.nodes.size());
+  bvh_.nodes.emplace_back();
+  bvh_.depth = std::max(bvh_.depth, depth + 1);
+  Child children[kBvhWidth];
+  std::size_t count = 1;
+  children[0] = first;
+  while (count < kBvhWidth) {
+    // Split the largest child that may still be split.
+    std::size_t pick = kBvhWidth;
+    double area = -1.0;
+    for (std::size_t c = 0; c < count; ++c)
+      if (fills_slot(children[c]) && children[c].range.box.half_area() > area)
+        pick = c, area = children[c].range.box.half_area();
+    if (pick == kBvhWidth) break;
+    Range left, right;
+    apply_split(children[pick].range, children[pick].split, left, right);
+    children[pick] = make_child(left, depth + 1);
+    children[count++] = make_child(right, depth + 1);
+  }
+  uint32_t refs[kBvhWidth];
+  for (std::size_t c = 0; c < count; ++c)
+    refs[c] = children[c].leaf || children[c].range.size() <= kBvhMaxLeaf ? emit_leaf(children[c].range)
+                               : build_node(children[c], depth + 1);
+  BvhNode& node = bvh_.nodes[index];  // after the recursion: the vector may have grown
+  for (std::size_t c = 0; c < kBvhWidth; ++c) {
+    const Box& b = children[c < count ? c : 0].range.box;
+    node.lo_x[c] = b.lo[0], node.lo_y[c] = b.lo[1], node.lo_z[c] = b.lo[2];
+    node.hi_x[c] = b.hi[0], node.hi_y[c] = b.hi[1], node.hi_z[c] = b.hi[2];
+    node.child[c] = c < count ? refs[c] : refs[0];
+  }
+  node.count = uint32_t(count);
+  return index;
+}
+
+/// c - r and c + r rounded outward: the box holds the exact sphere.
+float down(float v) { return std::nextafter(v, -std::numeric_limits<float>::infinity()); }
+float up(float v) { return std::nextafter(v, std::numeric_limits<float>::infinity()); }
+
+}  // namespace
+
+std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* cy, const float* cz,
+                               const float* radius, const float* radius2, const float* inv_radius) {
+  auto bvh = std::make_unique<Bvh>();
+  if (count == 0 || count > BvhRef::kFirstMask) return count == 0 ? std::move(bvh) : nullptr;
+  std::vector<Prim> prims(count);
+  const float* centre[3] = {cx, cy, cz};
+  for (std::size_t i = 0; i < count; ++i) {
+    Prim& p = prims[i];
+    for (int k = 0; k < 3; ++k) p.lo[k] = down(centre[k][i] - radius[i]), p.hi[k] = up(centre[k][i] + radius[i]);
+    p.id = uint32_t(i);
+    p.pad = 0.f;
+  }
+  // A wide tree over n spheres has fewer than n / 2 nodes; reserve a guess.
+  bvh->nodes.reserve(count / 4 + 8);
+  bvh->spheres.reserve(count);
+  Builder builder(prims, *bvh);
+  const Range all = builder.whole();
+  for (int k = 0; k < 3; ++k) bvh->root_lo[k] = all.box.lo[k], bvh->root_hi[k] = all.box.hi[k];
+  builder.build_root(all);
+  for (BvhSphere& s : bvh->spheres) {
+    const std::size_t i = std::size_t(s.id);
+    s = BvhSphere{cx[i], cy[i], cz[i], radius[i], radius2[i], inv_radius[i], s.id, 0.f};
+  }
+  bvh->nodes.shrink_to_fit();
+  return bvh;
+}
+
+}  // namespace raypack::detail

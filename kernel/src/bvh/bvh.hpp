@@ -1,0 +1,87 @@
+// The wide BVH over spheres as plain data: 8-child nodes with SoA child boxes,
+// leaves as runs of spheres copied in tree order, and the brute/BVH choice.
+//
+// Baseline code (no xsimd, no ISA flags): built by build.cpp at commit, read by
+// the ISA traversal in traverse.hpp.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "raypack/raypack.hpp"
+
+namespace raypack::detail {
+
+/// Children per node: one AVX2 register of child boxes, half an AVX-512 one.
+inline constexpr std::size_t kBvhWidth = 8;
+/// Most spheres in one leaf (the builder's SAH usually stops well below).
+inline constexpr std::size_t kBvhMaxLeaf = 8;
+/// Deepest node level the traversal stack is sized for (the builder switches
+/// to median splits before SAH could make a deeper tree).
+inline constexpr std::size_t kBvhMaxDepth = 96;
+
+/// A child reference: an inner node index, or (top bit set) a leaf holding
+/// spheres [first, first + count) of Bvh::spheres.
+struct BvhRef {
+  static constexpr uint32_t kLeafBit = 0x80000000u;
+  static constexpr uint32_t kCountShift = 27;  // 4 bits of count - 1
+  static constexpr uint32_t kFirstMask = (1u << kCountShift) - 1;
+  static uint32_t leaf(uint32_t first, uint32_t count) {
+    return kLeafBit | ((count - 1) << kCountShift) | first;
+  }
+  static bool is_leaf(uint32_t ref) { return (ref & kLeafBit) != 0; }
+  static uint32_t first(uint32_t ref) { return ref & kFirstMask; }
+  static uint32_t count(uint32_t ref) { return ((ref >> kCountShift) & 15u) + 1; }
+};
+
+/// One node: the boxes of up to 8 children as SoA rows, so a SIMD register
+/// holds one bound of every child. Boxes are rounded outward (they contain
+/// every point of their spheres exactly); unused slots past `count` are
+/// never read.
+struct alignas(64) BvhNode {
+  float lo_x[kBvhWidth], hi_x[kBvhWidth];
+  float lo_y[kBvhWidth], hi_y[kBvhWidth];
+  float lo_z[kBvhWidth], hi_z[kBvhWidth];
+  uint32_t child[kBvhWidth];
+  uint32_t count;  ///< children in use, 1..8
+};
+
+/// A sphere in leaf order: the same floats as the scene's SoA arrays (so a
+/// method computes bit-identical results) plus its scene index, in one line.
+struct BvhSphere {
+  float cx, cy, cz, radius, radius2, inv_radius;
+  int32_t id;
+  float unused;
+};
+
+struct Bvh {
+  std::vector<BvhNode> nodes;  ///< nodes[0] is the root (if any sphere)
+  std::vector<BvhSphere> spheres;
+  float root_lo[3] = {0.f, 0.f, 0.f}, root_hi[3] = {0.f, 0.f, 0.f};
+  std::size_t depth = 0;  ///< node levels, root = 1
+
+  std::size_t bytes() const {
+    return nodes.capacity() * sizeof(BvhNode) + spheres.capacity() * sizeof(BvhSphere);
+  }
+};
+
+/// Builds the tree over spheres [0, count) of SoA arrays (binned SAH, one
+/// thread, deterministic). Throws std::bad_alloc when memory runs out.
+std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* cy,
+                               const float* cz, const float* radius, const float* radius2,
+                               const float* inv_radius);
+
+/// Scenes with more spheres than this render faster through the BVH
+/// (measured: see README, "Acceleration").
+inline constexpr std::size_t kBvhCrossover = 32;
+
+/// Whether `accel` (Auto resolved by the sphere count) uses the BVH.
+inline bool uses_bvh(Accel accel, std::size_t sphere_count) {
+  if (accel == Accel::Brute) return false;
+  if (accel == Accel::Bvh) return true;
+  return sphere_count > kBvhCrossover;
+}
+
+}  // namespace raypack::detail

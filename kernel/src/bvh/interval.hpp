@@ -1,0 +1,103 @@
+// Interval culling of a coherent packet against all 8 child boxes of a node
+// at once (Wald, Boulos, Shirley, "Ray tracing deformable scenes using
+// dynamic bounding volume hierarchies", 2007; Boulos et al., interval
+// traversal): the packet's origins and reciprocal directions are bounded by
+// per-axis intervals, slab distances become interval products, and a child
+// is entered if some ray of that beam could enter it. One 8-wide test per
+// node serves the whole packet; it is conservative, never exact.
+#pragma once
+
+#include <limits>
+
+#include "../packet.hpp"
+#include "bvh.hpp"
+#include "reduce.hpp"
+
+namespace raypack::RAYPACK_ISA {
+
+/// Lanes holding one bound of every child: 8 floats for the SIMD paths, a
+/// plain float (looped) for the scalar one.
+template <class Lane>
+struct ChildLaneOf {
+  using Type = float;
+};
+template <class A>
+struct ChildLaneOf<xsimd::batch<float, A>> {
+  using Type = xsimd::batch<float, xsimd::fma3<xsimd::avx2>>;
+};
+template <class Lane>
+using ChildLane = typename ChildLaneOf<Lane>::Type;
+
+/// Bit c set where lane c of the mask is set.
+inline uint32_t mask_bits(bool m) { return m ? 1u : 0u; }
+template <class A>
+inline uint32_t mask_bits(const xsimd::batch_bool<float, A>& m) {
+  static_assert(xsimd::batch<float, A>::size == 8, "child lanes are 8 floats");
+  return uint32_t(_mm256_movemask_ps(m));
+}
+
+/// The packet as a beam: origin and reciprocal-direction intervals over its
+/// live lanes, the widening per axis, and its t range.
+struct Beam {
+  float olo[3], ohi[3], ilo[3], ihi[3], widen[3];
+  float tmin;
+  bool coherent;  ///< every axis has one direction sign (else interval products lose all culling)
+};
+
+template <class Lane>
+inline Beam make_beam(const Vec3<Lane>& org, const Vec3<Lane>& inv, const Vec3<Lane>& widen,
+                      const Lane& tmin, const MaskOf<Lane>& live) {
+  const Lane inf(std::numeric_limits<float>::infinity());
+  Beam b;
+  const Lane* o[3] = {&org.x, &org.y, &org.z};
+  const Lane* v[3] = {&inv.x, &inv.y, &inv.z};
+  const Lane* w[3] = {&widen.x, &widen.y, &widen.z};
+  b.coherent = true;
+  for (int k = 0; k < 3; ++k) {
+    b.olo[k] = reduce_min(select(live, *o[k], inf));
+    b.ohi[k] = reduce_max(select(live, *o[k], -inf));
+    b.ilo[k] = reduce_min(select(live, *v[k], inf));
+    b.ihi[k] = reduce_max(select(live, *v[k], -inf));
+    b.widen[k] = reduce_max(select(live, *w[k], -inf));
+    b.coherent = b.coherent && (b.ilo[k] > 0.f || b.ihi[k] < 0.f);
+  }
+  b.tmin = reduce_min(select(live, tmin, inf));
+  return b;
+}
+
+/// Bits of the children some ray of the beam may enter within [tmin, tlimit];
+/// `near` gets a lower bound of each child's entry t.
+template <class Lane>
+inline uint32_t beam_children(const Beam& b, const detail::BvhNode& node, float tlimit,
+                              float near[detail::kBvhWidth]) {
+  using C = ChildLane<Lane>;
+  constexpr std::size_t CW = kWidth<C>;
+  using xsimd::max;
+  using xsimd::min;
+  const float* lo[3] = {node.lo_x, node.lo_y, node.lo_z};
+  const float* hi[3] = {node.hi_x, node.hi_y, node.hi_z};
+  uint32_t bits = 0;
+  for (std::size_t c = 0; c < node.count; c += CW) {
+    C tnear(b.tmin), tfar(tlimit);
+    for (int k = 0; k < 3; ++k) {
+      // Offsets of both planes over the origin interval, times the
+      // reciprocal interval: the extreme products bound every ray's slab t.
+      const C ilo(b.ilo[k]), ihi(b.ihi[k]);
+      const C l = load<C>(lo[k] + c), h = load<C>(hi[k] + c);
+      const C l0 = l - C(b.ohi[k]), l1 = l - C(b.olo[k]);
+      const C h0 = h - C(b.ohi[k]), h1 = h - C(b.olo[k]);
+      const C lmin = min(min(l0 * ilo, l0 * ihi), min(l1 * ilo, l1 * ihi));
+      const C lmax = max(max(l0 * ilo, l0 * ihi), max(l1 * ilo, l1 * ihi));
+      const C hmin = min(min(h0 * ilo, h0 * ihi), min(h1 * ilo, h1 * ihi));
+      const C hmax = max(max(h0 * ilo, h0 * ihi), max(h1 * ilo, h1 * ihi));
+      // Entry is the nearer plane's t, exit the farther one's.
+      tnear = max(tnear, min(lmin, hmin) - C(b.widen[k]));
+      tfar = min(tfar, max(lmax, hmax) + C(b.widen[k]));
+    }
+    store(tnear, near + c);
+    bits |= mask_bits(tnear <= tfar) << c;
+  }
+  return bits & ((1u << node.count) - 1u);
+}
+
+}  // namespace raypack::RAYPACK_ISA

@@ -1,0 +1,251 @@
+// Packet traversal of the sphere BVH: nearest hit and any hit, with the same
+// contract as intersect_nearest / occluded_any (intersect.hpp), so results are
+// bit-identical to brute force.
+//
+// A packet meets a node as one. A coherent packet (one direction sign per
+// axis) is a beam tested against all 8 child boxes in one go (interval.hpp);
+// otherwise each child box is broadcast and tested against every lane.
+// Entered children are pushed farthest first, so the nearest is taken next,
+// and skipped on pop if they lie beyond every lane's current hit. Lanes that
+// are done (hit nearer, or blocked) drop out of the t bound of the packet.
+#pragma once
+
+#include <limits>
+
+#include "../packet.hpp"
+#include "bvh.hpp"
+#include "interval.hpp"
+#include "single.hpp"
+#include "margin.hpp"
+#include "reduce.hpp"
+
+namespace raypack::RAYPACK_ISA {
+
+/// Per-packet values every box test needs.
+template <class Lane>
+struct BoxFrame {
+  Vec3<Lane> org, inv, widen;
+};
+
+/// Reciprocal directions (a zero component becomes ±1e12, whose error over
+/// any t that matters is far inside the margin) and the box widening: the
+/// method's margin times a bound on the distance from the origin to any
+/// point of the scene (L1 distance to the far corner of the root box), as t
+/// per axis.
+template <class Method, class Lane>
+inline BoxFrame<Lane> box_frame(const detail::Bvh& bvh, const RayPacket<Lane>& r) {
+  using xsimd::abs;
+  using xsimd::max;
+  const Lane tiny(1e-12f), zero(0.f);
+  auto safe_inv = [&](const Lane& d) {
+    const Lane mag = select(abs(d) < tiny, tiny, abs(d));
+    return select(d < zero, -(Lane(1.f) / mag), Lane(1.f) / mag);
+  };
+  const Vec3<Lane> inv = {safe_inv(r.dir.x), safe_inv(r.dir.y), safe_inv(r.dir.z)};
+  auto reach = [&](int k, const Lane& o) {
+    return max(abs(Lane(bvh.root_lo[k]) - o), abs(Lane(bvh.root_hi[k]) - o));
+  };
+  const Lane distance = reach(0, r.org.x) + reach(1, r.org.y) + reach(2, r.org.z);
+  const Lane delta = distance * Lane(BvhMargin<Method>::kRelative);
+  return {r.org, inv, {delta * abs(inv.x), delta * abs(inv.y), delta * abs(inv.z)}};
+}
+
+/// Lanes whose ray enters child c of `node` (widened) within [tmin, tlimit];
+/// tnear gets the entry t.
+template <class Lane>
+inline MaskOf<Lane> enter_child(const BoxFrame<Lane>& f, const detail::BvhNode& node, std::size_t c,
+                                const Lane& tmin, const Lane& tlimit, Lane& tnear) {
+  using xsimd::max;
+  using xsimd::min;
+  const Lane x0 = (Lane(node.lo_x[c]) - f.org.x) * f.inv.x, x1 = (Lane(node.hi_x[c]) - f.org.x) * f.inv.x;
+  const Lane y0 = (Lane(node.lo_y[c]) - f.org.y) * f.inv.y, y1 = (Lane(node.hi_y[c]) - f.org.y) * f.inv.y;
+  const Lane z0 = (Lane(node.lo_z[c]) - f.org.z) * f.inv.z, z1 = (Lane(node.hi_z[c]) - f.org.z) * f.inv.z;
+  const Lane nx = min(x0, x1) - f.widen.x, ny = min(y0, y1) - f.widen.y, nz = min(z0, z1) - f.widen.z;
+  const Lane fx = max(x0, x1) + f.widen.x, fy = max(y0, y1) + f.widen.y, fz = max(z0, z1) + f.widen.z;
+  tnear = max(max(nx, ny), max(nz, tmin));
+  const Lane tfar = min(min(fx, fy), min(fz, tlimit));
+  return tnear <= tfar;
+}
+
+/// A leaf sphere broadcast to every lane: the same floats broadcast_sphere
+/// (methods/sphere_lanes.hpp) reads from the scene, from the leaf's copy.
+template <class Lane>
+inline SphereLanes<Lane> broadcast_leaf_sphere(const detail::BvhSphere& s) {
+  return {{Lane(s.cx), Lane(s.cy), Lane(s.cz)}, Lane(s.radius), Lane(s.radius2), Lane(s.inv_radius)};
+}
+
+/// Origins spread less than this fraction of the scene make a tight beam;
+/// wider packets (shadow rays from scattered hits) go ray by ray.
+inline constexpr float kBeamOriginSpread = 1.f / 1024.f;
+
+template <class Lane>
+inline bool beam_pays(const detail::Bvh& bvh, const Beam& beam) {
+  if constexpr (kWidth<Lane> == 1) {
+    return true;  // a one-ray beam is exact
+  } else {
+    float spread = 0.f, extent = 0.f;
+    for (int k = 0; k < 3; ++k) spread += beam.ohi[k] - beam.olo[k], extent += bvh.root_hi[k] - bvh.root_lo[k];
+    return beam.coherent && spread <= extent * kBeamOriginSpread;
+  }
+}
+
+/// Calls fn(lane, SingleRay) for every live lane of the packet.
+template <class Lane, class Fn>
+inline void for_each_single(const BoxFrame<Lane>& f, const RayPacket<Lane>& r, const MaskOf<Lane>& live, Fn&& fn) {
+  constexpr std::size_t W = kWidth<Lane>;
+  alignas(64) float v[13][W];
+  const Lane* src[13] = {&r.org.x, &r.org.y, &r.org.z, &r.dir.x, &r.dir.y, &r.dir.z, &r.tmin, &r.tmax,
+                         &f.inv.x, &f.inv.y, &f.inv.z, &f.widen.x, &f.widen.y};
+  for (int k = 0; k < 13; ++k) store(*src[k], v[k]);
+  alignas(64) float wz[W], on[W];
+  store(f.widen.z, wz);
+  store(select(live, Lane(1.f), Lane(0.f)), on);
+  for (std::size_t l = 0; l < W; ++l) {
+    if (on[l] == 0.f) continue;
+    SingleRay s{{{v[0][l], v[1][l], v[2][l]}, {v[3][l], v[4][l], v[5][l]}, v[6][l], v[7][l]},
+                {v[8][l], v[9][l], v[10][l]}, {v[11][l], v[12][l], wz[l]},
+                {v[8][l] < 0.f, v[9][l] < 0.f, v[10][l] < 0.f}};
+    fn(l, s);
+  }
+}
+
+struct BvhStackEntry {
+  uint32_t ref;
+  float tnear;  ///< lower bound of the entry t over the lanes that may enter
+};
+inline constexpr std::size_t kBvhStackSize = detail::kBvhMaxDepth * (detail::kBvhWidth - 1) + 1;
+
+/// Children of `node` the packet may enter within [tmin, tlimit] (per lane
+/// when not coherent, where `lane_limit` is each lane's own bound), with a
+/// lower bound of each one's entry t.
+template <class Lane>
+inline uint32_t packet_children(const Beam& beam, const BoxFrame<Lane>& frame, const RayPacket<Lane>& r,
+                                const Lane& lane_limit, float limit, const detail::BvhNode& node,
+                                float near[detail::kBvhWidth]) {
+  if (beam.coherent) return beam_children<Lane>(beam, node, limit, near);
+  const Lane inf(std::numeric_limits<float>::infinity());
+  uint32_t bits = 0;
+  for (std::size_t c = 0; c < node.count; ++c) {
+    Lane tnear;
+    const MaskOf<Lane> m = enter_child(frame, node, c, r.tmin, lane_limit, tnear);
+    if (!any(m)) continue;
+    near[c] = reduce_min(select(m, tnear, inf));
+    bits |= 1u << c;
+  }
+  return bits;
+}
+
+/// Nearest hit through the BVH. Among equal t the lowest sphere index wins,
+/// as in brute force: a sphere at exactly the current t is accepted when its
+/// index is lower, and boxes are entered up to and including the current t.
+template <class Method, class Lane>
+inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPacket<Lane>& hit) {
+  if (bvh.nodes.empty()) return;
+  const MaskOf<Lane> live = active(r);
+  if (!any(live)) return;
+  const BoxFrame<Lane> frame = box_frame<Method>(bvh, r);
+  const Beam beam = make_beam(frame.org, frame.inv, frame.widen, r.tmin, live);
+  if (!beam_pays<Lane>(bvh, beam)) {
+    constexpr std::size_t W = kWidth<Lane>;
+    alignas(64) float t[W], id[W];
+    store(hit.t, t), store(hit.id, id);
+    for_each_single(frame, r, live, [&](std::size_t l, const SingleRay& s) {
+      int32_t best = bits_id(id[l]);
+      single_nearest<Method, ChildLane<Lane>>(bvh, s, t[l], best);
+      id[l] = id_bits(best);
+    });
+    hit.t = load<Lane>(t), hit.id = load<Lane>(id);
+    return;
+  }
+  const Lane inf(std::numeric_limits<float>::infinity());
+  BvhStackEntry stack[kBvhStackSize];
+  std::size_t top = 0;
+  stack[top++] = {0, -std::numeric_limits<float>::infinity()};
+  float limit = reduce_max(select(live, hit.t, -inf));
+  while (top != 0) {
+    const BvhStackEntry e = stack[--top];
+    if (e.tnear > limit) continue;
+    if (detail::BvhRef::is_leaf(e.ref)) {
+      const uint32_t first = detail::BvhRef::first(e.ref), end = first + detail::BvhRef::count(e.ref);
+      bool changed = false;
+      for (uint32_t i = first; i < end; ++i) {
+        const detail::BvhSphere& s = bvh.spheres[i];
+        using xsimd::nextafter;
+        Lane t = r.tmax;  // set by intersect where it returns a hit
+        MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(s), nextafter(hit.t, inf), t);
+        if (!any(m)) continue;
+        const Lane id(id_bits(s.id));
+        // id < hit.id compares int32 bits as floats: exact for indices (>= 0);
+        // a miss (-1) is a NaN pattern and compares false, so only t < hit.t counts.
+        m = m && ((t < hit.t) || (id < hit.id));
+        if (!any(m)) continue;
+        hit.t = select(m, t, hit.t);
+        hit.id = select(m, id, hit.id);
+        changed = true;
+      }
+      if (changed) limit = reduce_max(select(live, hit.t, -inf));
+      continue;
+    }
+    const detail::BvhNode& node = bvh.nodes[e.ref];
+    float near[detail::kBvhWidth];
+    uint32_t bits = packet_children(beam, frame, r, hit.t, limit, node, near);
+    BvhStackEntry entered[detail::kBvhWidth];
+    std::size_t n = 0;
+    for (; bits != 0; bits &= bits - 1) {
+      const unsigned c = unsigned(__builtin_ctz(bits));
+      // Insertion sort, farthest first.
+      std::size_t k = n++;
+      for (; k > 0 && entered[k - 1].tnear < near[c]; --k) entered[k] = entered[k - 1];
+      entered[k] = {node.child[c], near[c]};
+    }
+    for (std::size_t k = 0; k < n; ++k) stack[top++] = entered[k];
+  }
+}
+
+/// Lanes for which some sphere lies in [tmin, tmax); a lane drops out (its t
+/// range emptied) at its first blocker, the packet once every lane is done.
+template <class Method, class Lane>
+inline MaskOf<Lane> bvh_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& r) {
+  const MaskOf<Lane> inactive = !active(r);
+  MaskOf<Lane> blocked = inactive && !inactive;
+  if (bvh.nodes.empty() || all(inactive)) return blocked;
+  const BoxFrame<Lane> frame = box_frame<Method>(bvh, r);
+  const Beam beam = make_beam(frame.org, frame.inv, frame.widen, r.tmin, !inactive);
+  if (!beam_pays<Lane>(bvh, beam)) {
+    constexpr std::size_t W = kWidth<Lane>;
+    alignas(64) float flags[W] = {};
+    for_each_single(frame, r, !inactive, [&](std::size_t l, const SingleRay& s) {
+      flags[l] = single_occluded<Method, ChildLane<Lane>>(bvh, s) ? 1.f : 0.f;
+    });
+    return load<Lane>(flags) != Lane(0.f);
+  }
+  const Lane inf(std::numeric_limits<float>::infinity());
+  Lane tlimit = r.tmax;
+  float limit = reduce_max(select(!inactive, r.tmax, -inf));
+  uint32_t stack[kBvhStackSize];
+  std::size_t top = 0;
+  stack[top++] = 0;
+  while (top != 0) {
+    const uint32_t ref = stack[--top];
+    if (detail::BvhRef::is_leaf(ref)) {
+      const uint32_t first = detail::BvhRef::first(ref), end = first + detail::BvhRef::count(ref);
+      for (uint32_t i = first; i < end; ++i) {
+        Lane t = r.tmax;  // set by intersect where it returns a hit
+        const MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(bvh.spheres[i]), tlimit, t);
+        if (!any(m)) continue;
+        blocked = blocked || m;
+        if (all(blocked || inactive)) return blocked;
+        tlimit = select(blocked, -inf, tlimit);
+        limit = reduce_max(select(!inactive, tlimit, -inf));
+      }
+      continue;
+    }
+    const detail::BvhNode& node = bvh.nodes[ref];
+    float near[detail::kBvhWidth];
+    for (uint32_t bits = packet_children(beam, frame, r, tlimit, limit, node, near); bits != 0; bits &= bits - 1)
+      stack[top++] = node.child[__builtin_ctz(bits)];
+  }
+  return blocked;
+}
+
+}  // namespace raypack::RAYPACK_ISA

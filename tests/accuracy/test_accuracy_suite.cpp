@@ -1,0 +1,167 @@
+// Pins what `raypack accuracy` finds, for every method on every ISA: every
+// count and error here is measured against the __float128 reference.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "cases.hpp"
+#include "measure.hpp"
+
+namespace raypack::accuracy {
+namespace {
+
+constexpr std::size_t kRaysPerCase = 600;
+
+const std::vector<AccuracyCase>& suite() {
+  static const std::vector<AccuracyCase> cases = build_suite(kRaysPerCase, 7);
+  return cases;
+}
+
+const std::vector<CaseReference>& references() {
+  static const std::vector<CaseReference> refs = [] {
+    std::vector<CaseReference> out;
+    for (const AccuracyCase& c : suite()) out.push_back(reference_for(c));
+    return out;
+  }();
+  return refs;
+}
+
+// Results per method and ISA, measured once for the whole binary.
+const std::vector<CaseResult>& results(Method method, Isa isa) {
+  static std::map<std::pair<int, int>, std::vector<CaseResult>> cache;
+  auto& slot = cache[{int(method), int(isa)}];
+  if (slot.empty()) {
+    for (std::size_t i = 0; i < suite().size(); ++i) {
+      CaseResult r;
+      std::string error;
+      EXPECT_TRUE(measure_case(suite()[i], references()[i], method, isa, &r, &error)) << error;
+      slot.push_back(r);
+    }
+  }
+  return slot;
+}
+
+const CaseResult& result(Method method, Isa isa, const std::string& name) {
+  for (const CaseResult& r : results(method, isa))
+    if (r.case_name == name) return r;
+  ADD_FAILURE() << "no case " << name;
+  static const CaseResult none;
+  return none;
+}
+
+std::size_t misclassified(const CaseResult& r) { return r.false_hits + r.false_misses + r.missed_near_hits; }
+
+class AccuracyOnIsa : public ::testing::TestWithParam<Isa> {
+ protected:
+  void SetUp() override {
+    if (!isa_supported(GetParam())) GTEST_SKIP() << isa_name(GetParam()) << " is not supported on this CPU/OS";
+  }
+};
+
+TEST(AccuracySuite, InputsAreExactlyWhatTheKernelSees) {
+  // Float length exactly 1 makes the kernel's normalisation the identity.
+  auto length = [](const float* d) { return std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]); };
+  for (const AccuracyCase& c : suite()) {
+    float light[3];
+    light_vector(c.light_direction, light);
+    EXPECT_EQ(length(light), 1.f) << c.name;
+    for (std::size_t i = 0; i < c.rays.size(); ++i) ASSERT_EQ(length(c.rays[i].dir), 1.f) << c.name << " ray " << i;
+  }
+}
+
+TEST_P(AccuracyOnIsa, NaiveAndGeometricMisjudgeTheSilhouetteFarAway) {
+  // About 4096 radii away c = |f|² - r² (naive) and d² = L·L - tca² (geometric)
+  // have lost r² to rounding: many rays outside the undecidable band are misjudged.
+  for (const char* name : {"far_4.1e+03", "tangent_4.1e+03", "far_1e+05"}) {
+    for (Method m : {Method::Naive, Method::Geometric}) {
+      const CaseResult& r = result(m, GetParam(), name);
+      EXPECT_GT(misclassified(r), r.rays / 50) << name << " " << method_name(m);
+      EXPECT_GT(r.worst_misclassified_bands, 10.0) << name << " " << method_name(m);
+    }
+  }
+  // ...while close by they still classify correctly but t already drifts by tens of ulps.
+  const CaseResult& close = result(Method::Naive, GetParam(), "far_31.6");
+  EXPECT_EQ(misclassified(close), 0u);
+  EXPECT_GT(spread_of(close.t_ulps).p99, 16.0);
+}
+
+TEST_P(AccuracyOnIsa, StableAndPreciseClassifyEveryCase) {
+  for (Method m : {Method::Stable, Method::Precise}) {
+    for (const CaseResult& r : results(m, GetParam())) {
+      EXPECT_EQ(r.false_hits, 0u) << r.case_name << " " << method_name(m);
+      EXPECT_EQ(r.false_misses, 0u) << r.case_name << " " << method_name(m);
+      EXPECT_EQ(r.missed_near_hits, 0u) << r.case_name << " " << method_name(m);
+      EXPECT_LT(r.undecidable, r.rays) << r.case_name;  // something was judged
+    }
+  }
+}
+
+TEST_P(AccuracyOnIsa, StableIsBackwardStable) {
+  // t and the normal within a few times what half-ulp moves of the float
+  // inputs cause, everywhere (measured: at most ~2 at 2000 rays per case);
+  // the median within an ulp away from near-surface origins.
+  std::vector<double> ulps;
+  for (const CaseResult& r : results(Method::Stable, GetParam())) {
+    EXPECT_LE(spread_of(r.t_cond).max, 3.0) << r.case_name;
+    EXPECT_LE(spread_of(r.normal_cond).max, 3.0) << r.case_name;
+    if (!r.near_surface) ulps.insert(ulps.end(), r.t_ulps.begin(), r.t_ulps.end());
+  }
+  EXPECT_LE(spread_of(ulps).median, 1.0);
+}
+
+TEST_P(AccuracyOnIsa, PreciseIsCorrectlyRoundedEvenNearAHugeSurface) {
+  for (const CaseResult& r : results(Method::Precise, GetParam())) {
+    // Double carries 29 bits beyond float: t is the float nearest the reference
+    // but for a double rounding (a hair over half an ulp).
+    EXPECT_LE(spread_of(r.t_ulps).max, 0.5 + 1e-6) << r.case_name;
+    EXPECT_LE(spread_of(r.t_rel).max, 1e-7) << r.case_name;
+    EXPECT_LE(spread_of(r.normal_rad).max, 1e-6) << r.case_name;
+  }
+}
+
+TEST_P(AccuracyOnIsa, StableLosesTNearAHugeSurfaceWherePreciseHolds) {
+  // Camera one unit above a sphere of radius 1e5: |f|² - r² rounds at ulp(1e10).
+  const CaseResult& stable = result(Method::Stable, GetParam(), "ground_r1e5");
+  const CaseResult& precise = result(Method::Precise, GetParam(), "ground_r1e5");
+  EXPECT_GT(spread_of(stable.t_rel).max, 1e-3);
+  EXPECT_LE(spread_of(precise.t_rel).max, 1e-7);
+}
+
+TEST_P(AccuracyOnIsa, NoShadowAcneAndNoSwallowedGaps) {
+  for (Method m : {Method::Stable, Method::Naive, Method::Geometric, Method::Precise}) {
+    for (const CaseResult& r : results(m, GetParam())) {
+      EXPECT_EQ(r.self_intersections, 0u) << r.case_name << " " << method_name(m);
+      EXPECT_EQ(r.origin_inside, 0u) << r.case_name << " " << method_name(m);
+      EXPECT_EQ(r.gaps_swallowed, 0u) << r.case_name << " " << method_name(m);
+      if (m == Method::Stable || m == Method::Precise) {
+        EXPECT_EQ(r.false_occlusions, 0u) << r.case_name << " " << method_name(m);
+        EXPECT_EQ(r.missed_occlusions, 0u) << r.case_name << " " << method_name(m);
+      }
+    }
+  }
+}
+
+TEST_P(AccuracyOnIsa, GapCasesReallyCastShadows) {
+  // Without blocked rays "no swallowed gap" would prove nothing.
+  for (const char* name : {"touching", "pair_gap1e-05", "shell_r1_gap1e-05", "shell_r1000_gap1e-04"}) {
+    const CaseResult& r = result(Method::Stable, GetParam(), name);
+    EXPECT_GT(r.reference_blocked, r.shadow_rays / 20) << name;
+  }
+}
+
+TEST_P(AccuracyOnIsa, AnswersAreBitIdenticalToScalar) {
+  for (Method m : {Method::Stable, Method::Naive, Method::Geometric, Method::Precise}) {
+    const std::vector<CaseResult>& here = results(m, GetParam());
+    const std::vector<CaseResult>& scalar = results(m, Isa::Scalar);
+    for (std::size_t i = 0; i < here.size(); ++i)
+      EXPECT_EQ(here[i].answer_hash, scalar[i].answer_hash) << here[i].case_name << " " << method_name(m);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Isas, AccuracyOnIsa, ::testing::Values(Isa::Scalar, Isa::Avx2, Isa::Avx512),
+                         [](const ::testing::TestParamInfo<Isa>& info) { return std::string(isa_name(info.param)); });
+
+}  // namespace
+}  // namespace raypack::accuracy

@@ -1,0 +1,107 @@
+// Replays the fuzz targets' seed corpus and every input they ever broke on
+// (tests/fuzz/corpus/<target>/, tests/fuzz/regressions/<target>/) through the
+// same entry points, built with g++: a fixed finding stays fixed.
+#include <gtest/gtest.h>
+
+#include <cfloat>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <vector>
+
+#include "fuzz_targets.hpp"
+#include "hardening_support.hpp"
+#include "scenes/scene_file.hpp"
+
+namespace raypack::hardening {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<fs::path> inputs(const char* target) {
+  std::vector<fs::path> out;
+  for (const char* kind : {"corpus", "regressions"}) {
+    const fs::path dir = fs::path(RAYPACK_FUZZ_DIR) / kind / target;
+    if (!fs::is_directory(dir)) continue;
+    for (const fs::directory_entry& e : fs::directory_iterator(dir))
+      if (e.is_regular_file()) out.push_back(e.path());
+  }
+  return out;
+}
+
+std::vector<uint8_t> read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// A broken invariant aborts inside the target (as libFuzzer needs); here the
+// abort is caught by a death test so the failing input is named.
+void replay(const char* target, int (*entry)(const uint8_t*, std::size_t)) {
+  const std::vector<fs::path> files = inputs(target);
+  ASSERT_FALSE(files.empty()) << "no seed corpus for " << target << " under " << RAYPACK_FUZZ_DIR;
+  for (const fs::path& f : files) {
+    const std::vector<uint8_t> bytes = read_all(f);
+    EXPECT_EXIT((entry(bytes.data(), bytes.size()), std::exit(0)), ::testing::ExitedWithCode(0), "")
+        << f.string();
+  }
+}
+
+// Found by fuzz_scene_file: a number beyond double's range made nlohmann-json
+// throw out_of_range (not parse_error) from json::parse; the loader let it
+// escape and `raypack render` died in std::terminate.
+TEST(FuzzRegressions, SceneFileNumberOutOfDoubleRange) {
+  for (const char* text : {"{\"spheres\":[{\"center\":[1e400,0,0],\"radius\":1}]}",
+                           "{\"camera\":{\"width\":184461e383720368580}}", "[-1e99999]"}) {
+    tools::SceneDesc desc;
+    std::string error;
+    bool parsed = true;
+    EXPECT_NO_THROW(parsed = tools::parse_scene_json(text, &desc, &error)) << text;
+    EXPECT_FALSE(parsed) << text;
+    EXPECT_FALSE(error.empty()) << text;
+  }
+}
+
+// Found by fuzz_c_api: spheres whose centroid sums (lo + hi = 2c) or bounds
+// overflow to infinity gave the BVH builder NaN bin positions, and int(NaN)
+// (undefined; INT_MIN on x86) indexed its bin array far out of bounds
+// (kernel/src/bvh/build.cpp, find_split).
+TEST(FuzzRegressions, BvhBuildWithInfiniteBounds) {
+  const std::vector<QuadSphere> spheres = {
+      hardening::sphere(3e38f, 0, 0, 1),  hardening::sphere(0, 0, -5, 1),      hardening::sphere(-3e38f, 1, 2, 1e18f),
+      hardening::sphere(1, 1, -6, 1),     hardening::sphere(0, FLT_MAX, 0, 1), hardening::sphere(2, 0, -5, 0.5f),
+      hardening::sphere(0, 0, -FLT_MAX, 1e18f), hardening::sphere(FLT_MAX, FLT_MAX, FLT_MAX, 1)};
+  Scene scene;
+  Status added;
+  for (const QuadSphere& q : spheres) {
+    Sphere s;
+    for (int k = 0; k < 3; ++k) s.center[k] = q.center[k];
+    s.radius = q.radius;
+    if (added.ok()) added = scene.add_sphere(s);
+  }
+  // Refusing such spheres at the boundary is an answer too.
+  if (!added.ok()) GTEST_SKIP() << "spheres refused: " << added.message;
+  ASSERT_TRUE(scene.commit().ok());
+  Rays rays;
+  for (int i = 0; i < 20; ++i) rays.add(hardening::ray(0.1f * float(i), 0, 0, 0, 0, -1));
+  // The BVH must find what brute force finds, on every path.
+  for (Isa isa : supported_isas()) {
+    std::vector<float> t[2];
+    std::vector<int32_t> id[2];
+    const Accel accels[2] = {Accel::Brute, Accel::Bvh};
+    for (int a = 0; a < 2; ++a) {
+      t[a].assign(rays.size(), -1.f), id[a].assign(rays.size(), -2);
+      const Status s = intersect(scene, isa, Method::Stable, accels[a], rays.size(), rays.view(),
+                                 HitStream{t[a].data(), id[a].data()});
+      EXPECT_TRUE(s.ok()) << s.message;
+    }
+    EXPECT_EQ(id[0], id[1]) << isa_name(isa);
+    for (std::size_t i = 0; i < rays.size(); ++i) EXPECT_EQ(bits(t[0][i]), bits(t[1][i])) << isa_name(isa) << " ray " << i;
+  }
+}
+
+TEST(FuzzRegressions, SceneFileCorpus) { replay("scene_file", fuzz::scene_file_one_input); }
+
+TEST(FuzzRegressions, CApiCorpus) { replay("c_api", fuzz::c_api_one_input); }
+
+}  // namespace
+}  // namespace raypack::hardening

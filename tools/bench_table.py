@@ -1,0 +1,190 @@
+#!/usr/bin/env python3
+"""Prints raypack_bench's JSON as tables: rays per second per path, its ratio
+to raypack's scalar path, to the textbook design and to Embree's best API, one
+thread and all cores; then the issue's targets, measured. Standard library only.
+
+usage: tools/bench_table.py RESULTS.json
+"""
+import json
+import sys
+from collections import defaultdict
+
+# Names are family/impl/variant/scene/threads:N[/real_time][/iterations:N] (bench/suite.hpp).
+FAMILY_TITLES = {
+    "render": "whole render, 1024x768: primary + shadow rays",
+    "shade": "primary rays + Lambert shading, no shadow rays",
+    "intersect": "nearest hit of the camera rays (ray streams)",
+    "occlude": "any hit of the shadow rays (ray streams)",
+}
+FAMILY_ORDER = ["render", "shade", "intersect", "occlude"]
+
+
+def scene_key(scene):
+    """default last, points after random, random by sphere count."""
+    if scene == "default":
+        return (2, 0)
+    kind, _, n = scene.rpartition("-")
+    return (1 if kind == "points" else 0, int(n) if n.isdigit() else 0)
+
+
+def sphere_count(scene):
+    _, _, n = scene.rpartition("-")
+    return int(n) if n.isdigit() else None
+
+
+def load(path):
+    """Returns (context, results, skipped): results[(family, scene, threads)][path] = entry."""
+    with open(path) as f:
+        data = json.load(f)
+    has_median = any(b.get("aggregate_name") == "median" for b in data.get("benchmarks", []))
+    results = defaultdict(dict)
+    skipped = []
+    for b in data.get("benchmarks", []):
+        if has_median and b.get("run_type") == "iteration" and not b.get("error_occurred"):
+            continue
+        if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
+            continue
+        parts = b.get("run_name", b["name"]).split("/")
+        if len(parts) < 5 or not parts[4].startswith("threads:"):
+            continue
+        family, impl, variant, scene = parts[:4]
+        threads = int(parts[4].split(":")[1])
+        name = "/".join(parts[:5])
+        if b.get("error_occurred"):
+            if name not in [s[0] for s in skipped]:
+                skipped.append((name, b.get("error_message", "")))
+            continue
+        results[(family, scene, threads)][impl + " " + variant] = b
+    return data.get("context", {}), results, skipped
+
+
+def rate(entry, counter="items_per_second"):
+    return entry.get(counter) if entry else None
+
+
+def fmt(v, digits=1):
+    return "-" if v is None else f"{v:.{digits}f}"
+
+
+def ratio(a, b):
+    return None if a is None or b is None or b == 0 else a / b
+
+
+def embree_best(group, counter="items_per_second"):
+    best = None
+    for p, e in group.items():
+        if p.startswith("embree ") and (best is None or e[counter] > best[1]):
+            best = (p, e[counter])
+    return best
+
+
+def scalar_of(path, group):
+    """raypack's scalar path with the same method and accel (stable brute force for the baselines)."""
+    if path.startswith("raypack "):
+        _, method, accel = path.split()[1].split(".")
+        return group.get(f"raypack scalar.{method}.{accel}")
+    return group.get("raypack scalar.stable.brute")
+
+
+def print_tables(results, out=sys.stdout):
+    keys = sorted(results, key=lambda k: (FAMILY_ORDER.index(k[0]) if k[0] in FAMILY_ORDER else 9,
+                                          scene_key(k[1]), k[2]))
+    for family, scene, threads in keys:
+        group = results[(family, scene, threads)]
+        best = embree_best(group)
+        textbook = group.get("textbook scalar")
+        one = results.get((family, scene, 1), {})
+        print(f"\n== {family} / {scene} / threads {threads}: {FAMILY_TITLES.get(family, '')}", file=out)
+        extra = "  Gtests/s" if family == "intersect" else ""
+        scaling = "  vs 1 thread" if threads > 1 else ""
+        print(f"{'path':32s} {'Mrays/s':>9s} {'primary':>9s} {'x scalar':>9s} {'x textbk':>9s} "
+              f"{'x embree':>9s}{extra}{scaling}", file=out)
+        for path in sorted(group, key=lambda p: (p.split()[0] != "raypack", p)):
+            e = group[path]
+            r = rate(e)
+            prim = e.get("primary_rays_per_s")
+            line = (f"{path:32s} {fmt(r / 1e6):>9s} {fmt(prim / 1e6 if prim else None):>9s} "
+                    f"{fmt(ratio(r, rate(scalar_of(path, group))), 2):>9s} "
+                    f"{fmt(ratio(r, rate(textbook)), 2):>9s} "
+                    f"{fmt(ratio(r, best[1] if best else None), 2):>9s}")
+            if family == "intersect":
+                t = e.get("tests_per_s")
+                line += f" {fmt(t / 1e9 if t else None, 2):>9s}"
+            if threads > 1:
+                line += f" {fmt(ratio(r, rate(one.get(path))), 2):>12s}"
+            print(line, file=out)
+        if best:
+            print(f"{'':32s} (embree best API here: {best[0].split()[1]})", file=out)
+
+
+def best_raypack(group, accels=("brute", "bvh")):
+    """The widest raypack ISA that ran (what Isa::Auto picks), stable method,
+    the faster of the given acceleration choices: (variant, entry) or None."""
+    for isa in ("avx512", "avx2", "scalar"):
+        found = [(f"{isa}.stable.{a}", group[f"raypack {isa}.stable.{a}"]) for a in accels
+                 if f"raypack {isa}.stable.{a}" in group]
+        if found:
+            return max(found, key=lambda f: f[1]["items_per_second"])
+    return None
+
+
+def print_targets(results, out=sys.stdout):
+    print("\n== targets (issue 4), one core unless said", file=out)
+
+    def show(what, value, target, unit=""):
+        verdict = "-" if value is None else ("met" if value >= target else "NOT met")
+        print(f"  {what:76s} {fmt(value, 2):>8s}{unit}  target >= {target}{unit}  {verdict}", file=out)
+
+    ints = results.get(("intersect", "random-256", 1), {})
+    for isa, target in (("avx512", 10.0), ("avx2", 5.5)):
+        e = ints.get(f"raypack {isa}.stable.brute")
+        show(f"ray-sphere tests/s, 256 spheres, brute force, {isa} (G)", e["tests_per_s"] / 1e9 if e else None, target)
+    for family, scene in (("intersect", "random-256"), ("render", "default")):
+        g = results.get((family, scene, 1), {})
+        for isa, target in (("avx2", 7.0), ("avx512", 12.0)):
+            show(f"SIMD over scalar, {family} {scene}, brute force, {isa} (x)",
+                 ratio(rate(g.get(f"raypack {isa}.stable.brute")), rate(g.get("raypack scalar.stable.brute"))),
+                 target)
+    g = results.get(("render", "default", 1), {})
+    got = best_raypack(g)
+    show(f"default scene render, primary Mrays/s per core ({got[0] if got else '-'})",
+         got[1]["primary_rays_per_s"] / 1e6 if got else None, 1000.0)
+    for (family, scene, threads), group in sorted(results.items(), key=lambda kv: scene_key(kv[0][1])):
+        n = sphere_count(scene) if scene != "default" else 0
+        if family != "render" or threads != 1 or n is None or n > 512:
+            continue
+        got, best = best_raypack(group), embree_best(group)
+        show(f"over Embree's best API, render {scene} ({got[0] if got else '-'} vs {best[0].split()[1] if best else '-'})",
+             ratio(rate(got[1]) if got else None, best[1] if best else None), 5.0)
+    for (family, scene, threads), group in sorted(results.items()):
+        if family == "render" and scene == "default" and threads > 1:
+            got = best_raypack(group)
+            one = results.get((family, scene, 1), {}).get("raypack " + got[0]) if got else None
+            show(f"all cores ({threads}) over one, render default ({got[0] if got else '-'}, wall time)",
+                 ratio(rate(got[1]) if got else None, rate(one)), 1.9)
+
+
+def main(argv):
+    if len(argv) != 2:
+        print(__doc__.strip(), file=sys.stderr)
+        return 2
+    context, results, skipped = load(argv[1])
+    print(f"read {argv[1]}")
+    print("machine: {} | {} | raypack {} | xsimd {} | embree {} | {} suite".format(
+        context.get("cpu_model", "?"), f"{context.get('num_cpus', '?')} cpus", context.get("raypack_version", "?"),
+        context.get("xsimd_version", "?"), context.get("embree_version", "?"), context.get("raypack_suite", "?")))
+    print(f"harness: Google Benchmark library_build_type={context.get('library_build_type', '?')} "
+          "(Debian's build of the harness; raypack and the baselines are Release)")
+    print("Mrays/s counts primary + shadow rays (items/s); 'primary' counts primary rays only;"
+          " one thread: thread CPU time, all cores: wall time")
+    print_tables(results)
+    print_targets(results)
+    if skipped:
+        print("\n== skipped (not run, with the reason)")
+        for name, why in skipped:
+            print(f"  {name}: {why}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
