@@ -4,8 +4,8 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libxsimd-dev nlohmann-json3-dev libpng-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libembree-dev
-  qemu-user python3-matplotlib
+  libgtest-dev libgmock-dev libbenchmark-dev libbenchmark-tools libembree-dev
+  qemu-user python3-matplotlib python3-scipy
   clang libclang-rt-14-dev
 )
 missing=()

@@ -41,16 +41,31 @@ inline void intersect_nearest_shared_origin(const detail::SceneView& s,
   if constexpr (!Method::kSharedOriginFilter) {
     intersect_nearest<Method>(s, r, hit);
   } else {
-    for (std::size_t i = 0; i < s.sphere_count; ++i) {
+    auto maybe = [&](std::size_t i) {
       const Lane b = filter_dot(Vec3<Lane>{Lane(shared.fx[i]), Lane(shared.fy[i]), Lane(shared.fz[i])}, r.dir);
-      if (!any(filter_fma(b, b, Lane(shared.k[i])) >= Lane(0.f))) continue;
+      return filter_fma(b, b, Lane(shared.k[i])) >= Lane(0.f);
+    };
+    auto exact = [&](std::size_t i) {
       Lane t = hit.t;
       const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), hit.t, t);
       if (any(m)) {
         hit.t = select(m, t, hit.t);
         hit.id = select(m, Lane(id_bits(int32_t(i))), hit.id);
       }
+    };
+    // Four spheres per branch: most groups are rejected by one test of all
+    // four masks. Spheres still reach the exact test in index order (the tie rule).
+    std::size_t i = 0;
+    for (; i + 3 < s.sphere_count; i += 4) {
+      const MaskOf<Lane> m0 = maybe(i), m1 = maybe(i + 1), m2 = maybe(i + 2), m3 = maybe(i + 3);
+      if (!any((m0 || m1) || (m2 || m3))) continue;
+      if (any(m0)) exact(i);
+      if (any(m1)) exact(i + 1);
+      if (any(m2)) exact(i + 2);
+      if (any(m3)) exact(i + 3);
     }
+    for (; i < s.sphere_count; ++i)
+      if (any(maybe(i))) exact(i);
   }
 }
 

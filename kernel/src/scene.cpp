@@ -84,19 +84,20 @@ Status Scene::add_spheres(std::size_t count, const float* cx, const float* cy, c
         return invalid(where + "albedo[" + std::to_string(k) + "] is " + describe(albedo[k][i]) +
                        " (must be finite and >= 0)");
   }
+  // push_back grows geometrically: adding spheres one call at a time stays linear.
   try {
-    data_->spheres.reserve(first + count);
+    for (std::size_t i = 0; i < count; ++i) {
+      Sphere s;
+      s.center[0] = cx[i];
+      s.center[1] = cy[i];
+      s.center[2] = cz[i];
+      s.radius = radius[i];
+      for (int k = 0; k < 3; ++k) s.albedo[k] = albedo[k] ? albedo[k][i] : kDefaultAlbedo;
+      data_->spheres.push_back(s);
+    }
   } catch (const std::bad_alloc&) {
+    data_->spheres.resize(first);  // leave the scene as it was
     return {StatusCode::OutOfMemory, "add_spheres: out of memory for " + std::to_string(count) + " spheres"};
-  }
-  for (std::size_t i = 0; i < count; ++i) {
-    Sphere s;
-    s.center[0] = cx[i];
-    s.center[1] = cy[i];
-    s.center[2] = cz[i];
-    s.radius = radius[i];
-    for (int k = 0; k < 3; ++k) s.albedo[k] = albedo[k] ? albedo[k][i] : kDefaultAlbedo;
-    data_->spheres.push_back(s);
   }
   return {};
 }

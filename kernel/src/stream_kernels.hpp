@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "accel.hpp"
+#include "render_settings.hpp"
 
 namespace raypack::RAYPACK_ISA {
 
@@ -42,6 +43,49 @@ inline RayPacket<Lane> load_stream_packet(const RayStream& rays, std::size_t i, 
           nextafter(v[7] * length, inf)};
 }
 
+/// Lanes whose ray the API accepts: finite origin and direction, t bounds not
+/// NaN, |d|² in [1e-36, 1e36] (a normal float after normalisation). x - x == 0
+/// is false exactly for infinities and NaN.
+template <class Lane>
+inline MaskOf<Lane> valid_rays(const Lane v[8]) {
+  const Lane zero(0.f);
+  MaskOf<Lane> ok = (v[0] - v[0] == zero) && (v[1] - v[1] == zero) && (v[2] - v[2] == zero);
+  ok = ok && (v[3] - v[3] == zero) && (v[4] - v[4] == zero) && (v[5] - v[5] == zero);
+  ok = ok && (v[6] == v[6]) && (v[7] == v[7]);
+  const Lane len2 = v[3] * v[3] + v[4] * v[4] + v[5] * v[5];
+  return ok && (len2 >= Lane(1e-36f)) && (len2 <= Lane(1e36f));
+}
+
+/// Index of the first ray valid_rays rejects (count if none), and whether
+/// every ray starts where ray 0 does (then camera-style shared-origin
+/// constants pay). One vector pass; the caller re-checks only a bad ray.
+template <class Lane>
+inline std::size_t first_invalid_ray(std::size_t count, const RayStream& rays, bool* shared_origin) {
+  constexpr std::size_t W = kWidth<Lane>;
+  const float* src[8] = {rays.org_x, rays.org_y, rays.org_z, rays.dir_x,
+                         rays.dir_y, rays.dir_z, rays.tnear, rays.tfar};
+  *shared_origin = count > 0;
+  if (count == 0) return 0;
+  const Lane ox(rays.org_x[0]), oy(rays.org_y[0]), oz(rays.org_z[0]);
+  MaskOf<Lane> same = ox == ox;
+  std::size_t i = 0;
+  for (; i + W <= count; i += W) {
+    Lane v[8];
+    for (int k = 0; k < 8; ++k) v[k] = load<Lane>(src[k] + i);
+    if (!all(valid_rays(v))) break;
+    same = same && (v[0] == ox) && (v[1] == oy) && (v[2] == oz);
+  }
+  *shared_origin = all(same);
+  // The tail, or the packet holding the first bad ray, one ray at a time.
+  for (; i < count; ++i) {
+    float v[8];
+    for (int k = 0; k < 8; ++k) v[k] = src[k][i];
+    if (!valid_rays<float>(v)) return i;
+    *shared_origin = *shared_origin && v[0] == rays.org_x[0] && v[1] == rays.org_y[0] && v[2] == rays.org_z[0];
+  }
+  return count;
+}
+
 template <class Lane>
 inline void store_stream(const Lane& value, float* dst, std::size_t i, std::size_t n) {
   constexpr std::size_t W = kWidth<Lane>;
@@ -54,9 +98,11 @@ inline void store_stream(const Lane& value, float* dst, std::size_t i, std::size
   }
 }
 
+/// `shared` is null, or holds the spheres seen from the origin every ray of
+/// the stream starts at (brute force then skips spheres as for camera rays).
 template <class Method, class Lane>
-inline void intersect_stream(const detail::SceneView& scene, std::size_t begin, std::size_t end,
-                             const RayStream& rays, const HitStream& hits) {
+inline void intersect_stream(const detail::SceneView& scene, const detail::SharedOriginSpheres* shared,
+                             std::size_t begin, std::size_t end, const RayStream& rays, const HitStream& hits) {
   constexpr std::size_t W = kWidth<Lane>;
   const Lane inf(std::numeric_limits<float>::infinity());
   for (std::size_t i = begin; i < end; i += W) {
@@ -64,7 +110,11 @@ inline void intersect_stream(const detail::SceneView& scene, std::size_t begin, 
     Lane length;
     const RayPacket<Lane> ray = load_stream_packet(rays, i, n, length);
     HitPacket<Lane> hit = no_hit(ray);
-    trace_nearest<Method>(scene, ray, hit);
+    if (shared != nullptr) {
+      trace_nearest_camera<Method>(scene, *shared, ray, hit);
+    } else {
+      trace_nearest<Method>(scene, ray, hit);
+    }
     const MaskOf<Lane> hit_mask = is_hit(hit);
     store_stream(select(hit_mask, hit.t / length, inf), hits.t, i, n);
     alignas(64) float ids[W];

@@ -34,9 +34,9 @@ void render_tile_entry(const detail::SceneView& scene, const detail::CameraFrame
 }
 
 template <class Lane>
-void intersect_entry(const detail::SceneView& scene, Method method, std::size_t begin,
-                     std::size_t end, const RayStream& rays, const HitStream& hits) {
-  with_method(method, [&](auto m) { intersect_stream<decltype(m), Lane>(scene, begin, end, rays, hits); });
+void intersect_entry(const detail::SceneView& scene, Method method, const detail::SharedOriginSpheres* shared,
+                     std::size_t begin, std::size_t end, const RayStream& rays, const HitStream& hits) {
+  with_method(method, [&](auto m) { intersect_stream<decltype(m), Lane>(scene, shared, begin, end, rays, hits); });
 }
 
 template <class Lane>
@@ -48,7 +48,8 @@ void occluded_entry(const detail::SceneView& scene, Method method, std::size_t b
 template <class Lane>
 const detail::IsaKernels& kernel_table(Isa isa) {
   static const detail::IsaKernels table = {isa, unsigned(kWidth<Lane>), &render_tile_entry<Lane>,
-                                           &intersect_entry<Lane>, &occluded_entry<Lane>};
+                                           &intersect_entry<Lane>, &first_invalid_ray<Lane>,
+                                           &occluded_entry<Lane>};
   return table;
 }
 
