@@ -47,7 +47,7 @@ inline void intersect_nearest_shared_origin(const detail::SceneView& s,
     };
     auto exact = [&](std::size_t i) {
       Lane t = hit.t;
-      const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), hit.t, t);
+      const MaskOf<Lane> m = Method::intersect_exact(r, broadcast_sphere<Lane>(s, i), hit.t, t);
       if (any(m)) {
         hit.t = select(m, t, hit.t);
         hit.id = select(m, Lane(id_bits(int32_t(i))), hit.id);

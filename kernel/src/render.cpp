@@ -109,13 +109,16 @@ Status render(const Scene& scene, const Camera& camera, const RenderOptions& opt
   if (int(options.shading) < 0 || int(options.shading) > int(Shading::Facing))
     return {StatusCode::InvalidArgument, "render: options.shading " + std::to_string(int(options.shading)) + " is unknown"};
   const detail::RenderSettings settings{options.method, options.shading, options.shadows};
+  // Brute force reads per-sphere constants seen from the camera; the BVH does not.
   std::vector<float> shared_origin;
-  try {
-    shared_origin.resize(view.sphere_count * 4);
-  } catch (const std::bad_alloc&) {
-    return {StatusCode::OutOfMemory, "render: out of memory for per-sphere camera data"};
+  if (view.bvh == nullptr) {
+    try {
+      shared_origin.resize(view.sphere_count * 4);
+    } catch (const std::bad_alloc&) {
+      return {StatusCode::OutOfMemory, "render: out of memory for per-sphere camera data"};
+    }
+    detail::fill_shared_origin(view, frame.origin, shared_origin.data(), &frame.spheres);
   }
-  detail::fill_shared_origin(view, frame.origin, shared_origin.data(), &frame.spheres);
 
   const uint32_t tiles_x = (frame.width + detail::kTileSize - 1) / detail::kTileSize;
   const uint32_t tiles_y = (frame.height + detail::kTileSize - 1) / detail::kTileSize;

@@ -4,7 +4,10 @@
 // tree depends only on the spheres.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+
+#include <emmintrin.h>  // SSE2: part of the x86-64 baseline, no ISA flag needed
 
 #include "bvh.hpp"
 
@@ -59,6 +62,7 @@ struct Split {
   int axis = -1;
   int bin = 0;
   double cost = std::numeric_limits<double>::infinity();  ///< relative to the range's area
+  int bins = kBins;  ///< how many bins the range was cut into
 };
 
 class Builder {
@@ -84,10 +88,20 @@ class Builder {
   uint32_t build_node(const Child& first, std::size_t depth);
 
   void bounds(Range& r) const {
+    const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+    const __m128 ninf = _mm_sub_ps(_mm_setzero_ps(), inf);
+    __m128 lo = inf, hi = ninf, clo = inf, chi = ninf;
     for (uint32_t i = r.begin; i < r.end; ++i) {
-      const Prim& p = prims_[i];
-      r.box.grow(p.lo, p.hi);
-      for (int k = 0; k < 3; ++k) r.centroids.grow_point(k, p.centroid2(k));
+      const __m128 plo = _mm_loadu_ps(prims_[i].lo), phi = _mm_loadu_ps(prims_[i].hi);
+      const __m128 c = _mm_add_ps(plo, phi);  // the same sum centroid2() makes
+      lo = _mm_min_ps(lo, plo), hi = _mm_max_ps(hi, phi);
+      clo = _mm_min_ps(clo, c), chi = _mm_max_ps(chi, c);
+    }
+    alignas(16) float v[4][4];
+    _mm_store_ps(v[0], lo), _mm_store_ps(v[1], hi), _mm_store_ps(v[2], clo), _mm_store_ps(v[3], chi);
+    for (int k = 0; k < 3; ++k) {
+      r.box.lo[k] = v[0][k], r.box.hi[k] = v[1][k];
+      r.centroids.lo[k] = v[2][k], r.centroids.hi[k] = v[3][k];
     }
   }
 
@@ -113,6 +127,14 @@ class Builder {
   Bvh& bvh_;
 };
 
+/// The bin of a scaled centroid coordinate: NaN and negatives go to 0, values
+/// past the last bin (infinity included) to bins - 1; matches the SSE binning.
+int bin_of(float v, int bins) {
+  v = v > 0.f ? v : 0.f;
+  const float top = float(bins - 1);
+  return int(v < top ? v : top);
+}
+
 Split Builder::find_split(const Range& r, std::size_t depth) const {
   Split best;
   if (r.size() < 2) return best;
@@ -123,43 +145,60 @@ Split Builder::find_split(const Range& r, std::size_t depth) const {
       if (r.centroids.hi[k] - r.centroids.lo[k] > r.centroids.hi[axis] - r.centroids.lo[axis]) axis = k;
     return Split{axis, -1, kTraversalCost + double(r.size())};
   }
-  struct Bin {
-    Box box;
-    uint32_t count = 0;
-  };
-  Bin bins[3][kBins];
+  // Bins as SSE boxes (x, y, z, unused): the hot loop of the build. Small
+  // ranges get fewer bins, so the fixed cost of a split stays small.
+  const int nb = int(std::min<uint32_t>(kBins, std::max<uint32_t>(4, r.size())));
+  alignas(16) float bin_lo[3][kBins][4], bin_hi[3][kBins][4];
+  uint32_t bin_count[3][kBins] = {};
+  const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  for (int k = 0; k < 3; ++k)
+    for (int b = 0; b < nb; ++b) _mm_store_ps(bin_lo[k][b], inf), _mm_store_ps(bin_hi[k][b], _mm_sub_ps(_mm_setzero_ps(), inf));
   float scale[3];
   for (int k = 0; k < 3; ++k) {
     const float extent = r.centroids.hi[k] - r.centroids.lo[k];
-    scale[k] = extent > 0.f ? float(kBins) * (1.f - 1.f / 1024.f) / extent : 0.f;
+    scale[k] = extent > 0.f ? float(nb) * (1.f - 1.f / 1024.f) / extent : 0.f;
   }
+  const __m128 cmin = _mm_setr_ps(r.centroids.lo[0], r.centroids.lo[1], r.centroids.lo[2], 0.f);
+  const __m128 cscale = _mm_setr_ps(scale[0], scale[1], scale[2], 0.f);
+  const __m128 top = _mm_set1_ps(float(nb - 1));
   for (uint32_t i = r.begin; i < r.end; ++i) {
-    const Prim& p = prims_[i];
+    const __m128 lo = _mm_loadu_ps(prims_[i].lo), hi = _mm_loadu_ps(prims_[i].hi);
+    // Clamp in float before converting, exactly as bin_of() does: NaN and
+    // negative go to bin 0, anything past the top (inf included) to nb - 1.
+    const __m128 v = _mm_mul_ps(_mm_sub_ps(_mm_add_ps(lo, hi), cmin), cscale);
+    const __m128i bin = _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(v, _mm_setzero_ps()), top));
+    alignas(16) int32_t b[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(b), bin);
     for (int k = 0; k < 3; ++k) {
-      const int b = std::min(kBins - 1, int((p.centroid2(k) - r.centroids.lo[k]) * scale[k]));
-      bins[k][b].box.grow(p.lo, p.hi);
-      ++bins[k][b].count;
+      _mm_store_ps(bin_lo[k][b[k]], _mm_min_ps(_mm_load_ps(bin_lo[k][b[k]]), lo));
+      _mm_store_ps(bin_hi[k][b[k]], _mm_max_ps(_mm_load_ps(bin_hi[k][b[k]]), hi));
+      ++bin_count[k][b[k]];
     }
   }
+  auto bin_box = [&](int k, int b) {
+    Box box;
+    for (int j = 0; j < 3; ++j) box.lo[j] = bin_lo[k][b][j], box.hi[j] = bin_hi[k][b][j];
+    return box;
+  };
   const double inv_area = 1.0 / std::max(r.box.half_area(), 1e-300);
   for (int k = 0; k < 3; ++k) {
     if (scale[k] == 0.f) continue;
     double right_cost[kBins];
     Box acc;
     uint32_t n = 0;
-    for (int b = kBins - 1; b > 0; --b) {
-      acc.grow(bins[k][b].box);
-      n += bins[k][b].count;
+    for (int b = nb - 1; b > 0; --b) {
+      acc.grow(bin_box(k, b));
+      n += bin_count[k][b];
       right_cost[b] = n == 0 ? 0.0 : acc.half_area() * n;
     }
     Box left;
     uint32_t nl = 0;
-    for (int b = 1; b < kBins; ++b) {
-      left.grow(bins[k][b - 1].box);
-      nl += bins[k][b - 1].count;
+    for (int b = 1; b < nb; ++b) {
+      left.grow(bin_box(k, b - 1));
+      nl += bin_count[k][b - 1];
       if (nl == 0 || nl == r.size()) continue;
       const double cost = kTraversalCost + (left.half_area() * nl + right_cost[b]) * inv_area;
-      if (cost < best.cost) best = Split{k, b, cost};
+      if (cost < best.cost) best = Split{k, b, cost, nb};
     }
   }
   if (best.axis < 0) best = Split{0, -1, kTraversalCost + double(r.size())};  // all centroids equal
@@ -181,9 +220,9 @@ void Builder::apply_split(const Range& r, const Split& s, Range& left, Range& ri
     const int k = s.axis;
     const float lo = r.centroids.lo[k];
     const float extent = r.centroids.hi[k] - lo;
-    const float scale = float(kBins) * (1.f - 1.f / 1024.f) / extent;
+    const float scale = float(s.bins) * (1.f - 1.f / 1024.f) / extent;
     auto it = std::partition(prims_.begin() + r.begin, prims_.begin() + r.end, [&](const Prim& p) {
-      return std::min(kBins - 1, int((p.centroid2(k) - lo) * scale)) < s.bin;
+      return bin_of((p.centroid2(k) - lo) * scale, s.bins) < s.bin;
     });
     mid = uint32_t(it - prims_.begin());
   }
@@ -228,9 +267,19 @@ uint32_t Builder::build_node(const Child& first, std::size_t depth) {
   return index;
 }
 
-/// c - r and c + r rounded outward: the box holds the exact sphere.
-float down(float v) { return std::nextafter(v, -std::numeric_limits<float>::infinity()); }
-float up(float v) { return std::nextafter(v, std::numeric_limits<float>::infinity()); }
+/// c - r and c + r rounded outward (one float step, enough after one
+/// rounding to nearest): the box holds the exact sphere. Finite inputs; the
+/// bit step is std::nextafter without its library call.
+float step(float v, bool towards_positive) {
+  if (v == 0.f) return towards_positive ? std::numeric_limits<float>::denorm_min() : -std::numeric_limits<float>::denorm_min();
+  uint32_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  bits = (v > 0.f) == towards_positive ? bits + 1 : bits - 1;
+  std::memcpy(&v, &bits, sizeof v);
+  return v;
+}
+float down(float v) { return step(v, false); }
+float up(float v) { return step(v, true); }
 
 }  // namespace
 
@@ -246,8 +295,8 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
     p.id = uint32_t(i);
     p.pad = 0.f;
   }
-  // A wide tree over n spheres has fewer than n / 2 nodes; reserve a guess.
-  bvh->nodes.reserve(count / 4 + 8);
+  // Measured: about n / 16 nodes (full nodes, leaves of 2 to 4 spheres).
+  bvh->nodes.reserve(count / 12 + 8);
   bvh->spheres.reserve(count);
   Builder builder(prims, *bvh);
   const Range all = builder.whole();

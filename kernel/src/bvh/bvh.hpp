@@ -73,9 +73,12 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
                                const float* cz, const float* radius, const float* radius2,
                                const float* inv_radius);
 
-/// Scenes with more spheres than this render faster through the BVH
-/// (measured: see README, "Acceleration").
-inline constexpr std::size_t kBvhCrossover = 32;
+/// Scenes with more spheres than this render faster through the BVH.
+/// Measured (random-N, 1024x768, Lambert + shadows, one thread, CPU time):
+/// at 32 spheres brute force wins on AVX-512 (146 vs 123 Mrays/s) and AVX2
+/// (101 vs 74); at 64 they tie on AVX-512 (88 vs 86) and the BVH wins on AVX2
+/// (56 vs 42); at 128 the BVH wins on both (84 vs 50, 53 vs 26).
+inline constexpr std::size_t kBvhCrossover = 48;
 
 /// Whether `accel` (Auto resolved by the sphere count) uses the BVH.
 inline bool uses_bvh(Accel accel, std::size_t sphere_count) {

@@ -2,9 +2,11 @@
 // contract as intersect_nearest / occluded_any (intersect.hpp), so results are
 // bit-identical to brute force.
 //
-// A packet meets a node as one. A coherent packet (one direction sign per
-// axis) is a beam tested against all 8 child boxes in one go (interval.hpp);
-// otherwise each child box is broadcast and tested against every lane.
+// A packet meets a node as one when it is a tight beam (one direction sign
+// per axis, origins close together: camera packets, shadow rays from nearby
+// hits): the beam is tested against all 8 child boxes in one go
+// (interval.hpp), and a leaf it admits is confirmed by an exact per-lane box
+// test before its spheres are tested. Other packets go ray by ray (single.hpp).
 // Entered children are pushed farthest first, so the nearest is taken next,
 // and skipped on pop if they lie beyond every lane's current hit. Lanes that
 // are done (hit nearer, or blocked) drop out of the t bound of the packet.
@@ -15,8 +17,8 @@
 #include "../packet.hpp"
 #include "bvh.hpp"
 #include "interval.hpp"
-#include "single.hpp"
 #include "margin.hpp"
+#include "single.hpp"
 #include "reduce.hpp"
 
 namespace raypack::RAYPACK_ISA {
@@ -50,11 +52,12 @@ inline BoxFrame<Lane> box_frame(const detail::Bvh& bvh, const RayPacket<Lane>& r
   return {r.org, inv, {delta * abs(inv.x), delta * abs(inv.y), delta * abs(inv.z)}};
 }
 
-/// Lanes whose ray enters child c of `node` (widened) within [tmin, tlimit];
-/// tnear gets the entry t.
+/// Lanes whose ray enters child c of `node` (widened) within [tmin, tlimit].
+/// The beam test is loose where spheres are smaller than the packet's
+/// footprint; before a leaf is entered this exact per-lane test confirms it.
 template <class Lane>
-inline MaskOf<Lane> enter_child(const BoxFrame<Lane>& f, const detail::BvhNode& node, std::size_t c,
-                                const Lane& tmin, const Lane& tlimit, Lane& tnear) {
+inline bool lanes_enter(const BoxFrame<Lane>& f, const detail::BvhNode& node, std::size_t c,
+                        const Lane& tmin, const Lane& tlimit) {
   using xsimd::max;
   using xsimd::min;
   const Lane x0 = (Lane(node.lo_x[c]) - f.org.x) * f.inv.x, x1 = (Lane(node.hi_x[c]) - f.org.x) * f.inv.x;
@@ -62,9 +65,7 @@ inline MaskOf<Lane> enter_child(const BoxFrame<Lane>& f, const detail::BvhNode& 
   const Lane z0 = (Lane(node.lo_z[c]) - f.org.z) * f.inv.z, z1 = (Lane(node.hi_z[c]) - f.org.z) * f.inv.z;
   const Lane nx = min(x0, x1) - f.widen.x, ny = min(y0, y1) - f.widen.y, nz = min(z0, z1) - f.widen.z;
   const Lane fx = max(x0, x1) + f.widen.x, fy = max(y0, y1) + f.widen.y, fz = max(z0, z1) + f.widen.z;
-  tnear = max(max(nx, ny), max(nz, tmin));
-  const Lane tfar = min(min(fx, fy), min(fz, tlimit));
-  return tnear <= tfar;
+  return any(max(max(nx, ny), max(nz, tmin)) <= min(min(fx, fy), min(fz, tlimit)));
 }
 
 /// A leaf sphere broadcast to every lane: the same floats broadcast_sphere
@@ -76,7 +77,7 @@ inline SphereLanes<Lane> broadcast_leaf_sphere(const detail::BvhSphere& s) {
 
 /// Origins spread less than this fraction of the scene make a tight beam;
 /// wider packets (shadow rays from scattered hits) go ray by ray.
-inline constexpr float kBeamOriginSpread = 1.f / 1024.f;
+inline constexpr float kBeamOriginSpread = 1.f / 64.f;
 
 template <class Lane>
 inline bool beam_pays(const detail::Bvh& bvh, const Beam& beam) {
@@ -115,26 +116,6 @@ struct BvhStackEntry {
 };
 inline constexpr std::size_t kBvhStackSize = detail::kBvhMaxDepth * (detail::kBvhWidth - 1) + 1;
 
-/// Children of `node` the packet may enter within [tmin, tlimit] (per lane
-/// when not coherent, where `lane_limit` is each lane's own bound), with a
-/// lower bound of each one's entry t.
-template <class Lane>
-inline uint32_t packet_children(const Beam& beam, const BoxFrame<Lane>& frame, const RayPacket<Lane>& r,
-                                const Lane& lane_limit, float limit, const detail::BvhNode& node,
-                                float near[detail::kBvhWidth]) {
-  if (beam.coherent) return beam_children<Lane>(beam, node, limit, near);
-  const Lane inf(std::numeric_limits<float>::infinity());
-  uint32_t bits = 0;
-  for (std::size_t c = 0; c < node.count; ++c) {
-    Lane tnear;
-    const MaskOf<Lane> m = enter_child(frame, node, c, r.tmin, lane_limit, tnear);
-    if (!any(m)) continue;
-    near[c] = reduce_min(select(m, tnear, inf));
-    bits |= 1u << c;
-  }
-  return bits;
-}
-
 /// Nearest hit through the BVH. Among equal t the lowest sphere index wins,
 /// as in brute force: a sphere at exactly the current t is accepted when its
 /// index is lower, and boxes are entered up to and including the current t.
@@ -168,11 +149,12 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
     if (detail::BvhRef::is_leaf(e.ref)) {
       const uint32_t first = detail::BvhRef::first(e.ref), end = first + detail::BvhRef::count(e.ref);
       bool changed = false;
+      using xsimd::nextafter;
+      Lane upto = nextafter(hit.t, inf);  // accepts t == hit.t, for the index tie rule
       for (uint32_t i = first; i < end; ++i) {
         const detail::BvhSphere& s = bvh.spheres[i];
-        using xsimd::nextafter;
         Lane t = r.tmax;  // set by intersect where it returns a hit
-        MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(s), nextafter(hit.t, inf), t);
+        MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(s), upto, t);
         if (!any(m)) continue;
         const Lane id(id_bits(s.id));
         // id < hit.id compares int32 bits as floats: exact for indices (>= 0);
@@ -181,6 +163,7 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
         if (!any(m)) continue;
         hit.t = select(m, t, hit.t);
         hit.id = select(m, id, hit.id);
+        upto = nextafter(hit.t, inf);
         changed = true;
       }
       if (changed) limit = reduce_max(select(live, hit.t, -inf));
@@ -188,11 +171,12 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
     }
     const detail::BvhNode& node = bvh.nodes[e.ref];
     float near[detail::kBvhWidth];
-    uint32_t bits = packet_children(beam, frame, r, hit.t, limit, node, near);
+    uint32_t bits = beam_children<Lane>(beam, node, limit, near);
     BvhStackEntry entered[detail::kBvhWidth];
     std::size_t n = 0;
     for (; bits != 0; bits &= bits - 1) {
       const unsigned c = unsigned(__builtin_ctz(bits));
+      if (detail::BvhRef::is_leaf(node.child[c]) && !lanes_enter(frame, node, c, r.tmin, hit.t)) continue;
       // Insertion sort, farthest first.
       std::size_t k = n++;
       for (; k > 0 && entered[k - 1].tnear < near[c]; --k) entered[k] = entered[k - 1];
@@ -242,8 +226,11 @@ inline MaskOf<Lane> bvh_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& 
     }
     const detail::BvhNode& node = bvh.nodes[ref];
     float near[detail::kBvhWidth];
-    for (uint32_t bits = packet_children(beam, frame, r, tlimit, limit, node, near); bits != 0; bits &= bits - 1)
-      stack[top++] = node.child[__builtin_ctz(bits)];
+    for (uint32_t bits = beam_children<Lane>(beam, node, limit, near); bits != 0; bits &= bits - 1) {
+      const unsigned c = unsigned(__builtin_ctz(bits));
+      if (detail::BvhRef::is_leaf(node.child[c]) && !lanes_enter(frame, node, c, r.tmin, tlimit)) continue;
+      stack[top++] = node.child[c];
+    }
   }
   return blocked;
 }

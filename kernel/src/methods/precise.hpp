@@ -20,14 +20,23 @@ struct PreciseMethod {
   static MaskOf<Lane> intersect(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
                                 const Lane& tmax, Lane& t) {
     // Conservative float prefilter: the float discriminant's rounding error is
-    // below 2^-18·(|f|² + r²); only lanes beyond that are sure misses.
+    // below 2^-18·(|f|² + r²) (plus a floor for denormals); only lanes beyond
+    // that are sure misses. Where |f|² could overflow it passes every lane.
     const Vec3<Lane> ff = r.org - s.center;
     const Lane fb = dot(ff, r.dir);
     const Vec3<Lane> fperp = ff - r.dir * fb;
     const Lane f2 = dot(ff, ff);
-    const Lane slack = (f2 + xsimd::abs(s.radius2)) * Lane(1.f / 262144.f);
-    if (!any(s.radius2 - dot(fperp, fperp) >= -slack)) return no_lanes<Lane>();
+    const Lane slack = (f2 + xsimd::abs(s.radius2)) * Lane(kFilterSlack) + Lane(kFilterFloor);
+    const MaskOf<Lane> maybe = (s.radius2 - dot(fperp, fperp) >= -slack) || !(f2 < Lane(kFilterRange));
+    if (!any(maybe)) return no_lanes<Lane>();
+    return intersect_exact(r, s, tmax, t);
+  }
 
+  /// The double-precision test alone, for callers that already ran a
+  /// conservative filter (intersect_nearest_shared_origin).
+  template <class Lane>
+  static MaskOf<Lane> intersect_exact(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
+                                      const Lane& tmax, Lane& t) {
     constexpr std::size_t W = kWidth<Lane>;
     alignas(64) float ox[W], oy[W], oz[W], dx[W], dy[W], dz[W], tmin[W], out[W];
     store(r.org.x, ox), store(r.org.y, oy), store(r.org.z, oz);

@@ -37,7 +37,16 @@ struct StableMethod {
                                  !(f2 < Lane(kFilterRange));
       if (!any(maybe)) return no_lanes<Lane>();
     }
-    // The exact test, without fused operations so every path agrees bit for bit.
+    return intersect_exact(r, s, tmax, t);
+  }
+
+  /// The exact test alone, for callers that already ran a conservative filter
+  /// (intersect_nearest_shared_origin). No fused operations, so every path
+  /// agrees bit for bit.
+  template <class Lane>
+  static MaskOf<Lane> intersect_exact(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
+                                      const Lane& tmax, Lane& t) {
+    const Vec3<Lane> f = r.org - s.center;
     const Lane b = dot(f, r.dir);
     const Lane c = dot(f, f) - s.radius2;
     const Vec3<Lane> perp = f - r.dir * b;
