@@ -45,7 +45,7 @@ if(TARGET raypack_cli)
   add_dependencies(raypack_tests raypack_cli)
 endif()
 # NO_PRETTY_VALUES: the ISA parameter already names each case (".../avx2").
-gtest_discover_tests(raypack_tests NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+gtest_discover_tests(raypack_tests NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS kernel)
 
 # --- Emulated CPUs ------------------------------------------------------------
 # Nehalem has no AVX at all (any AVX instruction is SIGILL): proves the scalar
@@ -63,7 +63,7 @@ function(raypack_qemu_test name cpu pass_regex)
   add_test(NAME ${name} COMMAND ${_qemu} ${cpu} ${ARGN})
   set_tests_properties(${name} PROPERTIES
     FAIL_REGULAR_EXPRESSION "Illegal instruction|ended by signal"
-    SKIP_RETURN_CODE 77 TIMEOUT 90 ${_no_isa_env})
+    SKIP_RETURN_CODE 77 TIMEOUT 90 LABELS qemu ${_no_isa_env})
   if(pass_regex)
     set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${pass_regex}")
   endif()

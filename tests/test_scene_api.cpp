@@ -29,7 +29,7 @@ TEST(SceneApi, NanCentreIsRejectedWithIndexAndField) {
 
 TEST(SceneApi, ZeroAndNegativeRadiusAreRejected) {
   Scene scene;
-  expect_invalid(scene.add_sphere(sphere_at(0, 0, 0, 0.f)), {"sphere 0", "radius", "0", "> 0"});
+  expect_invalid(scene.add_sphere(sphere_at(0, 0, 0, 0.f)), {"sphere 0", "radius is 0"});
   expect_invalid(scene.add_sphere(sphere_at(0, 0, 0, -2.5f)), {"sphere 0", "radius", "-2.5"});
   expect_invalid(scene.add_sphere(sphere_at(0, 0, 0, kNaN)), {"radius", "nan"});
   expect_invalid(scene.add_sphere(sphere_at(0, 0, 0, kInf)), {"radius", "inf"});

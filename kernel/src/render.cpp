@@ -123,8 +123,10 @@ Status render(const Scene& scene, const Camera& camera, const RenderOptions& opt
   const uint32_t tiles_x = (frame.width + detail::kTileSize - 1) / detail::kTileSize;
   const uint32_t tiles_y = (frame.height + detail::kTileSize - 1) / detail::kTileSize;
   const uint64_t tile_count = uint64_t(tiles_x) * tiles_y;
-  unsigned threads = options.threads != 0 ? options.threads : std::thread::hardware_concurrency();
-  threads = unsigned(std::clamp<uint64_t>(threads == 0 ? 1 : threads, 1, tile_count));
+  // More workers than tiles, or than a few per core, only costs thread starts.
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  unsigned threads = options.threads != 0 ? options.threads : cores;
+  threads = unsigned(std::min<uint64_t>({threads, tile_count, uint64_t(cores) * 4, 1024}));
 
   // Tiles are handed out by an atomic counter; every pixel is computed by the
   // same code whichever thread takes its tile, so the image does not depend

@@ -2,6 +2,8 @@
 # C++ API), the header as strict C99, and the installed package used by
 # programs outside the project (C, C++, pkg-config, add_subdirectory).
 
+find_package(Threads REQUIRED)
+
 add_executable(raypack_embedding_tests
   c_api_fixtures.cpp
   c_api_args_test.cpp

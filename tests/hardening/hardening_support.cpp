@@ -92,10 +92,6 @@ namespace {
 constexpr double kSurfaceTolerance = 1e-4;
 constexpr double kClearMargin = 1e-2;
 
-}  // namespace
-
-namespace {
-
 std::string judge_one(const Traced& got, std::size_t i, const QuadRay& r,
                       const std::vector<QuadSphere>& spheres, bool miss_allowed) {
   std::ostringstream why;
@@ -111,8 +107,8 @@ std::string judge_one(const Traced& got, std::size_t i, const QuadRay& r,
     const double radius = ref_index < 0 ? 0.0 : double(spheres[std::size_t(ref_index)].radius);
     const bool clear = ref.hit && ref.margin > kClearMargin && ref.t_slack > kClearMargin * radius;
     if (clear && !miss_allowed) why << "missed a clear hit on sphere " << ref_index << " at t = " << double(ref.t) << "; ";
-    if (occluded && clear) return why.str();  // occlusion found what intersect missed: judged above
-    if (occluded && !ref.hit) why << "occluded although no sphere lies in range; ";
+    // The same test decides both calls, so occlusion without a nearest hit is wrong.
+    if (occluded) why << "occluded although intersect found no hit; ";
     return why.str();
   }
   if (id < 0 || std::size_t(id) >= spheres.size()) return "sphere index " + std::to_string(id) + " out of range";

@@ -103,6 +103,8 @@ void parse(const json& root, SceneDesc* desc) {
       if (s.contains("radius")) {
         sphere.radius = number(s["radius"], path + ".radius");
         if (!(sphere.radius > 0.f)) fail(path + ".radius", show(s["radius"]) + " is not > 0");
+        if (!(sphere.radius >= kMinRadius && sphere.radius <= kMaxRadius))
+          fail(path + ".radius", show(s["radius"]) + " is not in [1e-18, 1e18]");
       }
       if (s.contains("albedo")) {
         if (s["albedo"].is_number()) {

@@ -111,8 +111,8 @@ RP_API RPscene rp_scene_new(void);
 /** Frees the scene; NULL is ignored. */
 RP_API void rp_scene_release(RPscene scene);
 
-/** Adds `count` spheres from SoA arrays. Centres must be finite, radii finite
- *  and > 0; albedo pointers may be NULL (0.18), else finite and >= 0. A failed
+/** Adds `count` spheres from SoA arrays. Centres must be finite, radii in
+ *  [1e-18, 1e18]; albedo pointers may be NULL (0.18), else finite and >= 0. A failed
  *  call adds nothing. count 0 adds nothing and succeeds. */
 RP_API RPstatus rp_scene_add_spheres(RPscene scene, size_t count, const float* cx, const float* cy,
                                      const float* cz, const float* radius, const float* albedo_r,

@@ -101,6 +101,7 @@ class Scene {
   Status add_sphere(const Sphere& sphere);
   /// Direction must be finite and non-zero; colour and intensity finite and >= 0.
   Status add_distant_light(const DistantLight& light);
+  /// Colour of rays that hit nothing; any finite value (a negative one can mark misses).
   Status set_background(float r, float g, float b);
   /// Lays the data out for the kernels; the scene is read-only afterwards.
   Status commit();
