@@ -2,7 +2,9 @@
 // padded SoA arrays with r², 1/r and light radiance precomputed.
 #include "scene.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <new>
 #include <sstream>
@@ -175,9 +177,11 @@ Status Scene::commit() {
     d.light_x[i] = float(-x / len);
     d.light_y[i] = float(-y / len);
     d.light_z[i] = float(-z / len);
-    d.radiance_r[i] = float(double(l.intensity) * l.color[0] * kInvPi);
-    d.radiance_g[i] = float(double(l.intensity) * l.color[1] * kInvPi);
-    d.radiance_b[i] = float(double(l.intensity) * l.color[2] * kInvPi);
+    // Saturated at FLT_MAX: a light too bright for float is the brightest one.
+    const double top = double(std::numeric_limits<float>::max());
+    d.radiance_r[i] = float(std::min(top, double(l.intensity) * l.color[0] * kInvPi));
+    d.radiance_g[i] = float(std::min(top, double(l.intensity) * l.color[1] * kInvPi));
+    d.radiance_b[i] = float(std::min(top, double(l.intensity) * l.color[2] * kInvPi));
   }
   try {
     if (n > 0) d.bvh = detail::build_bvh(n, d.cx.data(), d.cy.data(), d.cz.data(), d.radius.data(),

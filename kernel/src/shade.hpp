@@ -36,6 +36,13 @@ inline Vec3<Lane> occlusion_origin(const SphereLanes<Lane>& s, const Vec3<Lane>&
   return p + n * offset;
 }
 
+/// min(v, FLT_MAX) for v >= 0, so +inf becomes the largest float.
+template <class Lane>
+inline Lane saturate(const Lane& v) {
+  const Lane top(std::numeric_limits<float>::max());
+  return select(v < top, v, top);
+}
+
 /// The sphere every hit lane of the packet hit, or -1 if they hit different ones.
 template <class Lane>
 inline int32_t common_hit_id(const HitPacket<Lane>& hit, const MaskOf<Lane>& hit_mask) {
@@ -94,7 +101,10 @@ inline Vec3<Lane> shade(const detail::SceneView& s, const detail::RenderSettings
       const Lane cos_lit = select(lit, cos_theta, Lane(0.f));
       irradiance = irradiance + Vec3<Lane>{Lane(s.radiance_r[l]), Lane(s.radiance_g[l]), Lane(s.radiance_b[l])} * cos_lit;
     }
-    rgb = {albedo.x * irradiance.x, albedo.y * irradiance.y, albedo.z * irradiance.z};
+    // Pixels stay finite whatever the inputs: a sum of huge lights saturates
+    // at FLT_MAX instead of overflowing (and never becomes inf * 0 = NaN).
+    rgb = {saturate(albedo.x * saturate(irradiance.x)), saturate(albedo.y * saturate(irradiance.y)),
+           saturate(albedo.z * saturate(irradiance.z))};
   }
   return select(hit_mask, rgb, background);
 }

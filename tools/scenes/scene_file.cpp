@@ -89,7 +89,12 @@ void parse(const json& root, SceneDesc* desc) {
     const float* t = cam.look_at;
     if (p[0] == t[0] && p[1] == t[1] && p[2] == t[2]) fail("camera.look_at", "equals camera.position");
   }
-  if (root.contains("background")) vec3(root["background"], "background", desc->background);
+  if (root.contains("background")) {
+    // The library accepts any finite background (a negative one can mark
+    // misses in an API caller's image); a scene file is a colour, so >= 0.
+    vec3(root["background"], "background", desc->background);
+    non_negative(desc->background, 3, "background");
+  }
   if (root.contains("spheres")) {
     const json& list = root["spheres"];
     if (!list.is_array()) fail("spheres", "expected an array, got " + show(list));
