@@ -51,7 +51,10 @@ target_compile_options(raypack PRIVATE -ffp-contract=off -fno-fast-math)
 # Each ISA unit gets its own flags and its own namespace (RAYPACK_ISA), so
 # the linker can never merge an AVX copy of a helper into the scalar path.
 # They are optimised even in Debug builds.
-set(_isa_common -O3 -fno-trapping-math)
+# RAYPACK_ISA_OPT: the sanitizer build lowers it to -O1, which compiles the
+# heavily templated ISA units several times faster under ASan.
+set(RAYPACK_ISA_OPT "-O3" CACHE STRING "Optimisation flag of the ISA units")
+set(_isa_common ${RAYPACK_ISA_OPT} -fno-trapping-math)
 set_source_files_properties(src/isa/scalar.cpp PROPERTIES
   COMPILE_OPTIONS "${_isa_common}" COMPILE_DEFINITIONS "RAYPACK_ISA=isa_scalar")
 set_source_files_properties(src/isa/avx2.cpp PROPERTIES
