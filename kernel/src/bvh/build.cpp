@@ -67,7 +67,9 @@ struct Split {
 
 class Builder {
  public:
-  Builder(std::vector<Prim>& prims, Bvh& bvh) : prims_(prims), bvh_(bvh) {}
+  /// `spheres` = {cx, cy, cz, radius}: only read to recognise exact duplicates.
+  Builder(std::vector<Prim>& prims, Bvh& bvh, const float* const* spheres)
+      : prims_(prims), bvh_(bvh), spheres_(spheres) {}
 
   Range whole() const {
     Range r{0, uint32_t(prims_.size()), {}, {}};
@@ -107,7 +109,8 @@ class Builder {
 
   Split find_split(const Range& r, std::size_t depth) const;
   void apply_split(const Range& r, const Split& s, Range& left, Range& right);
-  Child make_child(const Range& r, std::size_t depth) const {
+  Child make_child(const Range& range, std::size_t depth) {
+    const Range r = drop_duplicates(range);
     Child c{r, find_split(r, depth), false};
     // SAH: a leaf costs one sphere test per sphere; a split costs a box test
     // plus its children weighted by the chance of entering them.
@@ -116,6 +119,27 @@ class Builder {
   }
   /// Whether a child may still be split to fill a free slot of its node: a
   /// slot costs nothing (the 8 boxes are tested in one go), a sphere test does.
+  /// A range of spheres that are all bit-for-bit the same sphere becomes the
+  /// one with the lowest index: every ray meets them all at the same t and
+  /// the lowest index wins that tie, so the others can never be reported
+  /// (a sphere repeated a million times costs one sphere, not a million).
+  Range drop_duplicates(const Range& r) {
+    if (r.size() < 2) return r;
+    for (int k = 0; k < 3; ++k)
+      if (r.centroids.lo[k] != r.centroids.hi[k]) return r;
+    const uint32_t first = prims_[r.begin].id;
+    uint32_t lowest = r.begin;
+    for (uint32_t i = r.begin; i < r.end; ++i) {
+      const uint32_t id = prims_[i].id;
+      for (int k = 0; k < 4; ++k)  // bits, not ==: -0 and +0 may round differently
+        if (std::memcmp(&spheres_[k][id], &spheres_[k][first], sizeof(float)) != 0) return r;
+      if (id < prims_[lowest].id) lowest = i;
+    }
+    std::swap(prims_[r.begin], prims_[lowest]);
+    Range one{r.begin, r.begin + 1, {}, {}};
+    bounds(one);
+    return one;
+  }
   static bool fills_slot(const Child& c) { return c.range.size() > 1 && (!c.leaf || c.range.size() > kSlotLeaf); }
   uint32_t emit_leaf(const Range& r) {
     const uint32_t first = uint32_t(bvh_.spheres.size());
@@ -125,6 +149,7 @@ class Builder {
 
   std::vector<Prim>& prims_;
   Bvh& bvh_;
+  const float* const* spheres_;
 };
 
 /// The bin of a scaled centroid coordinate: NaN and negatives go to 0, values
@@ -298,7 +323,8 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
   // Measured: about n / 16 nodes (full nodes, leaves of 2 to 4 spheres).
   bvh->nodes.reserve(count / 12 + 8);
   bvh->spheres.reserve(count);
-  Builder builder(prims, *bvh);
+  const float* spheres[4] = {cx, cy, cz, radius};
+  Builder builder(prims, *bvh, spheres);
   const Range all = builder.whole();
   for (int k = 0; k < 3; ++k) bvh->root_lo[k] = all.box.lo[k], bvh->root_hi[k] = all.box.hi[k];
   builder.build_root(all);
