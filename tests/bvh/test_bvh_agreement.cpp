@@ -22,7 +22,9 @@ void check_scene(const tools::SceneDesc& desc, Isa isa, uint64_t seed) {
     const std::size_t hits = expect_bvh_matches_brute(scene, isa, m, camera, desc.name + " camera rays") +
                              expect_bvh_matches_brute(scene, isa, m, scattered, desc.name + " scattered rays") +
                              expect_bvh_matches_brute(scene, isa, m, parallel, desc.name + " parallel rays");
-    if (desc.spheres.size() >= 100) EXPECT_GT(hits, 100u) << desc.name << ": the rays should hit something";
+    if (desc.spheres.size() >= 100) {
+      EXPECT_GT(hits, 100u) << desc.name << ": the rays should hit something";
+    }
   }
 }
 

@@ -68,7 +68,9 @@ TEST(DegenerateScene, RepeatedSphereTiesGoToIndexZeroOnEveryPath) {
     for (Method m : {Method::Stable, Method::Precise}) {
       const Traced got = trace_both_accels(scene, isa, m, rays);
       for (std::size_t i = 0; i < rays.size(); ++i) {
-        if (got.sphere[i] >= 0) EXPECT_EQ(got.sphere[i], 0) << isa_name(isa) << " ray " << i;
+        if (got.sphere[i] >= 0) {
+          EXPECT_EQ(got.sphere[i], 0) << isa_name(isa) << " ray " << i;
+        }
         // Judged as if the scene held the sphere once: the copies change nothing.
         EXPECT_EQ(judge(got, i, rays.at(i), one, false), "") << isa_name(isa) << " ray " << i;
       }
