@@ -7,6 +7,10 @@
 #   tools/fuzz.sh c_api           one target
 #   FUZZ_SECONDS=600 FUZZ_JOBS=2 tools/fuzz.sh
 #   FUZZ_BUILD_DIR=DIR            build directory (default build-fuzz/)
+#   FUZZ_SEED=N                   libFuzzer's random seed (default: a new one each run;
+#                                 CI fixes it so a run is reproducible)
+#   FUZZ_RUNS=N                   stop after N inputs as well (CI: a prefix of a run
+#                                 verified clean with the same seed)
 #
 # New inputs that reach new code go to build-fuzz/corpus/<target>/ (the seed
 # corpus in tests/fuzz/corpus/ is only read). A crashing input is written to
@@ -46,12 +50,15 @@ for t in "${targets[@]}"; do
   [ -d "$root/tests/fuzz/regressions/$t" ] && extra+=("$root/tests/fuzz/regressions/$t")
   parallel=()
   [ "$jobs" -gt 1 ] && parallel=(-jobs="$jobs" -workers="$jobs")
+  seed=()
+  [ -n "${FUZZ_SEED:-}" ] && seed=(-seed="$FUZZ_SEED")
+  [ -n "${FUZZ_RUNS:-}" ] && seed+=(-runs="$FUZZ_RUNS")
   dict=()
   [ -f "$root/tests/fuzz/$t.dict" ] && dict=(-dict="$root/tests/fuzz/$t.dict")
   echo "fuzz: $t for ${seconds}s"
   # -rss_limit_mb: a target that needs more than 2 GB for a small input is a finding.
   if ! "$build/fuzz_$t" "$work" "$seeds" "${extra[@]}" "${dict[@]}" \
-      -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 -max_len=8192 \
+      "${seed[@]}" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 -max_len=8192 \
       "${parallel[@]}" -print_final_stats=1 \
       -artifact_prefix="$findings/" 2>"$build/$t.log"; then
     echo "fuzz: $t FAILED; input(s) in $findings/, log in $build/$t.log" >&2

@@ -12,11 +12,18 @@
 
 namespace raypack::RAYPACK_ISA {
 
-/// Loads rays [i, i + n) (n <= width) as a unit-direction packet; `length`
-/// gets |d| per lane so t can be scaled back to the caller's units.
+/// Rays [i, i + n) of a stream as a unit-direction packet, with |d| per lane
+/// (to scale t back to the caller's units) and the caller's own t range.
 template <class Lane>
-inline RayPacket<Lane> load_stream_packet(const RayStream& rays, std::size_t i, std::size_t n,
-                                          Lane& length) {
+struct StreamPacket {
+  RayPacket<Lane> ray;
+  Lane length, tnear, tfar;
+};
+
+/// Loads rays [i, i + n) (n <= width); the tail packet is padded with lanes
+/// that can never hit.
+template <class Lane>
+inline StreamPacket<Lane> load_stream_packet(const RayStream& rays, std::size_t i, std::size_t n) {
   constexpr std::size_t W = kWidth<Lane>;
   const float* src[8] = {rays.org_x, rays.org_y, rays.org_z, rays.dir_x,
                          rays.dir_y, rays.dir_z, rays.tnear, rays.tfar};
@@ -36,11 +43,22 @@ inline RayPacket<Lane> load_stream_packet(const RayStream& rays, std::size_t i, 
   using xsimd::nextafter;
   using xsimd::sqrt;
   const Vec3<Lane> d = {v[3], v[4], v[5]};
-  length = sqrt(dot(d, d));
+  const Lane length = sqrt(dot(d, d));
   const Lane inf(std::numeric_limits<float>::infinity());
   // The kernels' tmax is exclusive; the stream's tfar is inclusive.
-  return {{v[0], v[1], v[2]}, {d.x / length, d.y / length, d.z / length}, v[6] * length,
-          nextafter(v[7] * length, inf)};
+  return {{{v[0], v[1], v[2]}, {d.x / length, d.y / length, d.z / length}, v[6] * length,
+           nextafter(v[7] * length, inf)},
+          length, v[6], v[7]};
+}
+
+/// A hit's t in the caller's units. Scaling the range by |d| and t back by
+/// 1/|d| rounds, so t can land an ulp (or, near zero, a denormal) outside
+/// [tnear, tfar]; it is clamped to the range the hit was accepted in.
+template <class Lane>
+inline Lane caller_t(const Lane& t, const StreamPacket<Lane>& p) {
+  const Lane scaled = t / p.length;
+  const Lane above = select(scaled < p.tnear, p.tnear, scaled);
+  return select(above > p.tfar, p.tfar, above);
 }
 
 /// Lanes whose ray the API accepts: finite origin and direction, t bounds not
@@ -107,8 +125,8 @@ inline void intersect_stream(const detail::SceneView& scene, const detail::Share
   const Lane inf(std::numeric_limits<float>::infinity());
   for (std::size_t i = begin; i < end; i += W) {
     const std::size_t n = std::min(W, end - i);
-    Lane length;
-    const RayPacket<Lane> ray = load_stream_packet(rays, i, n, length);
+    const StreamPacket<Lane> packet = load_stream_packet<Lane>(rays, i, n);
+    const RayPacket<Lane>& ray = packet.ray;
     HitPacket<Lane> hit = no_hit(ray);
     if (shared != nullptr) {
       trace_nearest_camera<Method>(scene, *shared, ray, hit);
@@ -116,7 +134,7 @@ inline void intersect_stream(const detail::SceneView& scene, const detail::Share
       trace_nearest<Method>(scene, ray, hit);
     }
     const MaskOf<Lane> hit_mask = is_hit(hit);
-    store_stream(select(hit_mask, hit.t / length, inf), hits.t, i, n);
+    store_stream(select(hit_mask, caller_t(hit.t, packet), inf), hits.t, i, n);
     alignas(64) float ids[W];
     store(hit.id, ids);
     for (std::size_t k = 0; k < n; ++k) hits.sphere[i + k] = bits_id(ids[k]);
@@ -139,8 +157,7 @@ inline void occluded_stream(const detail::SceneView& scene, std::size_t begin, s
   constexpr std::size_t W = kWidth<Lane>;
   for (std::size_t i = begin; i < end; i += W) {
     const std::size_t n = std::min(W, end - i);
-    Lane length;
-    const RayPacket<Lane> ray = load_stream_packet(rays, i, n, length);
+    const RayPacket<Lane> ray = load_stream_packet<Lane>(rays, i, n).ray;
     const MaskOf<Lane> blocked = trace_occluded<Method>(scene, ray);
     alignas(64) float flags[W];
     store(select(blocked, Lane(1.f), Lane(0.f)), flags);
