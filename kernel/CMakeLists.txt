@@ -45,7 +45,7 @@ target_compile_definitions(raypack PRIVATE RAYPACK_VERSION="${PROJECT_VERSION}")
 
 # Every unit: no FMA contraction, so all paths compute the same float
 # operations in the same order and give bit-identical results (tested).
-# Never -ffast-math: the kernels rely on NaN and infinity comparisons.
+# Never fast-math (no -Ofast either): the kernels rely on NaN and infinity comparisons.
 target_compile_options(raypack PRIVATE -ffp-contract=off -fno-fast-math)
 
 # Each ISA unit gets its own flags and its own namespace (RAYPACK_ISA), so
