@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <type_traits>
 #include <xsimd/xsimd.hpp>
 
@@ -72,6 +73,21 @@ inline int32_t bits_id(float f) {
   int32_t id;
   std::memcpy(&id, &f, sizeof id);
   return id;
+}
+
+/// The next float above v in every lane (std::nextafter(v, +inf)): +inf and
+/// NaN stay, -0 and +0 give the smallest denormal. xsimd 8.1's batch
+/// nextafter steps the bit pattern up whatever the sign, so it moves negative
+/// numbers down and turns -inf into NaN; the kernels use this instead.
+inline float next_up(float v) { return std::nextafter(v, std::numeric_limits<float>::infinity()); }
+template <class A>
+inline xsimd::batch<float, A> next_up(const xsimd::batch<float, A>& v) {
+  using F = xsimd::batch<float, A>;
+  using I = xsimd::batch<int32_t, A>;
+  const I bits = xsimd::bitwise_cast<I>(v);
+  const F stepped = select(v > F(0.f), xsimd::bitwise_cast<F>(bits + I(1)), xsimd::bitwise_cast<F>(bits - I(1)));
+  const F up = select(v == F(0.f), F(std::numeric_limits<float>::denorm_min()), stepped);
+  return select(v < F(std::numeric_limits<float>::infinity()), up, v);  // +inf and NaN unchanged
 }
 
 /// A mask with every lane false.

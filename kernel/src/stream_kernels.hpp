@@ -40,14 +40,12 @@ inline StreamPacket<Lane> load_stream_packet(const RayStream& rays, std::size_t 
       v[k] = load<Lane>(tmp);
     }
   }
-  using xsimd::nextafter;
   using xsimd::sqrt;
   const Vec3<Lane> d = {v[3], v[4], v[5]};
   const Lane length = sqrt(dot(d, d));
-  const Lane inf(std::numeric_limits<float>::infinity());
   // The kernels' tmax is exclusive; the stream's tfar is inclusive.
   return {{{v[0], v[1], v[2]}, {d.x / length, d.y / length, d.z / length}, v[6] * length,
-           nextafter(v[7] * length, inf)},
+           next_up(v[7] * length)},
           length, v[6], v[7]};
 }
 

@@ -127,6 +127,10 @@ const HostileRay kHostileRays[] = {
     {"tfar_minus_inf", ray(0, 0, 0, 0, 0, -1, -kInf, -kInf), false, false},
     {"tnear_huge_tfar_huge", ray(0, 0, 0, 0, 0, -1, 3e38f, FLT_MAX), false, false},
     {"negative_range_behind", ray(0, 0, -20, 0, 0, 1, -100, -1), false, false},
+    // tfar is inclusive for negative t too (a fuzzed stream caught SIMD paths
+    // that moved a negative tfar down instead of up); every value here is exact.
+    {"negative_range_ending_at_hit", ray(0, 0, 0, 0, 0, 1, -5, -4), false, false},
+    {"negative_tnear_equals_tfar_at_hit", ray(0, 0, 0, 0, 0, 1, -4, -4), false, false},
     {"tfar_before_sphere", ray(0, 0, 0, 0, 0, -1, 0, 3.9f), false, false},
     {"tnear_inside_sphere", ray(0, 0, 0, 0, 0, -1, 5, kInf), false, false},
     {"origin_inside_sphere", ray(0, 0, -5, 0, 0, -1), false, false},

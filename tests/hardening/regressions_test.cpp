@@ -99,6 +99,38 @@ TEST(FuzzRegressions, BvhBuildWithInfiniteBounds) {
   }
 }
 
+// Found by fuzz_c_api (regressions/c_api/c_api_negative_tfar_nextafter-*):
+// the stream's inclusive tfar becomes an exclusive tmax one float above it,
+// and the SIMD paths took that float from xsimd 8.1's batch nextafter, which
+// steps negative numbers down. A ray with tnear = tfar = -4 exactly at a hit
+// was a hit on the scalar path and a miss on AVX2 and AVX-512.
+TEST(FuzzRegressions, NegativeTfarStaysInclusive) {
+  Scene scene;
+  Sphere s;
+  s.center[0] = -3.125f, s.center[1] = 0x1.8c8c8cp-123f, s.center[2] = 1e10f;
+  s.radius = 1e10f;
+  ASSERT_TRUE(scene.add_sphere(s).ok());
+  ASSERT_TRUE(scene.commit().ok());
+  Rays rays;
+  rays.add(hardening::ray(-16, -16, -16, -4, -4, -4, -4, -4));
+  for (Accel accel : {Accel::Brute, Accel::Bvh}) {
+    std::vector<float> t(1);
+    std::vector<int32_t> id(1);
+    // The exact near root is t = -4 - 1.2e-10 (computed to 60 digits), which
+    // rounds to -4: precise reports it there; every path must give its bits.
+    ASSERT_TRUE(intersect(scene, Isa::Scalar, Method::Precise, accel, 1, rays.view(), HitStream{t.data(), id.data()}).ok());
+    EXPECT_EQ(id[0], 0);
+    EXPECT_EQ(t[0], -4.f);
+    for (Isa isa : supported_isas()) {
+      std::vector<float> t2(1);
+      std::vector<int32_t> id2(1);
+      ASSERT_TRUE(intersect(scene, isa, Method::Precise, accel, 1, rays.view(), HitStream{t2.data(), id2.data()}).ok());
+      EXPECT_EQ(id2[0], id[0]) << isa_name(isa);
+      EXPECT_EQ(bits(t2[0]), bits(t[0])) << isa_name(isa);
+    }
+  }
+}
+
 TEST(FuzzRegressions, SceneFileCorpus) { replay("scene_file", fuzz::scene_file_one_input); }
 
 TEST(FuzzRegressions, CApiCorpus) { replay("c_api", fuzz::c_api_one_input); }

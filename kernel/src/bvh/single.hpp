@@ -58,7 +58,6 @@ inline void single_nearest(const detail::Bvh& bvh, const SingleRay& s, float& be
   Entry stack[detail::kBvhMaxDepth * (detail::kBvhWidth - 1) + 1];
   std::size_t top = 0;
   stack[top++] = {0, -std::numeric_limits<float>::infinity()};
-  const float inf = std::numeric_limits<float>::infinity();
   while (top != 0) {
     const Entry e = stack[--top];
     if (e.tnear > best_t) continue;
@@ -67,7 +66,7 @@ inline void single_nearest(const detail::Bvh& bvh, const SingleRay& s, float& be
       for (uint32_t i = first; i < end; ++i) {
         const detail::BvhSphere& sp = bvh.spheres[i];
         float t = s.ray.tmax;
-        if (!Method::intersect(s.ray, leaf_sphere(sp), std::nextafter(best_t, inf), t)) continue;
+        if (!Method::intersect(s.ray, leaf_sphere(sp), next_up(best_t), t)) continue;
         if (t < best_t || (t == best_t && best_id >= 0 && sp.id < best_id)) best_t = t, best_id = sp.id;
       }
       continue;

@@ -149,8 +149,7 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
     if (detail::BvhRef::is_leaf(e.ref)) {
       const uint32_t first = detail::BvhRef::first(e.ref), end = first + detail::BvhRef::count(e.ref);
       bool changed = false;
-      using xsimd::nextafter;
-      Lane upto = nextafter(hit.t, inf);  // accepts t == hit.t, for the index tie rule
+      Lane upto = next_up(hit.t);  // accepts t == hit.t, for the index tie rule
       for (uint32_t i = first; i < end; ++i) {
         const detail::BvhSphere& s = bvh.spheres[i];
         Lane t = r.tmax;  // set by intersect where it returns a hit
@@ -163,7 +162,7 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
         if (!any(m)) continue;
         hit.t = select(m, t, hit.t);
         hit.id = select(m, id, hit.id);
-        upto = nextafter(hit.t, inf);
+        upto = next_up(hit.t);
         changed = true;
       }
       if (changed) limit = reduce_max(select(live, hit.t, -inf));
