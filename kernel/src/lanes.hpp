@@ -75,6 +75,17 @@ inline int32_t bits_id(float f) {
   return id;
 }
 
+/// -v with the sign bit flipped in every lane, zeros included. xsimd 8.1's
+/// AVX-512 unary minus computes 0 - v, which leaves +0 at +0 (AVX2 and scalar
+/// give -0), so a kernel value that can be zero is negated with this to stay
+/// bit-identical across paths.
+inline float negate(float v) { return -v; }
+inline double negate(double v) { return -v; }
+template <class T, class A>
+inline xsimd::batch<T, A> negate(const xsimd::batch<T, A>& v) {
+  return xsimd::bitwise_xor(v, xsimd::batch<T, A>(T(-0.0)));
+}
+
 /// The next float above v in every lane (std::nextafter(v, +inf)): +inf and
 /// NaN stay, -0 and +0 give the smallest denormal. xsimd 8.1's batch
 /// nextafter steps the bit pattern up whatever the sign, so it moves negative

@@ -77,7 +77,7 @@ inline Vec3<Lane> shade(const detail::SceneView& s, const detail::RenderSettings
 
   Vec3<Lane> rgb;
   if (settings.shading == Shading::Facing) {
-    const Lane facing = -dot(n, ray.dir);
+    const Lane facing = negate(dot(n, ray.dir));
     const Lane value = select(facing > Lane(0.f), facing, Lane(0.f));
     rgb = {value, value, value};
   } else {

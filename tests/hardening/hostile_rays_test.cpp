@@ -137,6 +137,8 @@ const HostileRay kHostileRays[] = {
     {"origin_at_centre_sideways", ray(0, 0, -5, 1, 1, 0), false, false},
     {"origin_on_surface_outward", ray(0, 0, -4, 0, 0, 1), true, false},
     {"origin_on_surface_inward", ray(0, 0, -4, 0, 0, -1), true, false},
+    // disc = b = 0 exactly: the root is -(0 + 0); AVX-512 once gave t = +0, the others -0.
+    {"origin_on_surface_tangent", ray(0, 0, -4, 1, 0, 0), true, false},
     {"direction_length_3", ray(0, 0, 0, 0, 0, -3), false, false},
     {"direction_length_1e-17", ray(0, 0, 0, 0, 0, -1e-17f), false, false},
     {"direction_length_1e17", ray(0, 0, 0, 0, 0, -1e17f), false, false},

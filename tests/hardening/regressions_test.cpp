@@ -131,6 +131,26 @@ TEST(FuzzRegressions, NegativeTfarStaysInclusive) {
   }
 }
 
+// Found by fuzz_c_api (regressions/c_api/avx512_negated_zero_t-*): a ray
+// starting on a sphere of radius 1e10 at right angles to its normal has
+// b = disc = 0, so the stable root is -(0 + 0). xsimd 8.1's AVX-512 unary
+// minus is 0 - v and gave t = +0 where scalar and AVX2 give -0.
+TEST(FuzzRegressions, NegatedZeroSameOnEveryPath) {
+  Scene scene;
+  Sphere s;
+  s.center[0] = s.center[1] = s.center[2] = s.radius = 1e10f;
+  ASSERT_TRUE(scene.add_sphere(s).ok());
+  ASSERT_TRUE(scene.commit().ok());
+  Rays rays;
+  rays.add(hardening::ray(1e10f, 1e10f, -6.3125f, 100, 100, 0, 0, 0x1.b7cdfep-34f));
+  for (Method method : kMethods) {
+    const Traced scalar = trace_both_accels(scene, Isa::Scalar, method, rays);
+    for (Isa isa : supported_isas())
+      EXPECT_TRUE(same_bits(trace_both_accels(scene, isa, method, rays), scalar))
+          << isa_name(isa) << " " << method_name(method) << ": t " << scalar.t[0];
+  }
+}
+
 TEST(FuzzRegressions, SceneFileCorpus) { replay("scene_file", fuzz::scene_file_one_input); }
 
 TEST(FuzzRegressions, CApiCorpus) { replay("c_api", fuzz::c_api_one_input); }

@@ -41,7 +41,7 @@ inline BoxFrame<Lane> box_frame(const detail::Bvh& bvh, const RayPacket<Lane>& r
   const Lane tiny(1e-12f), zero(0.f);
   auto safe_inv = [&](const Lane& d) {
     const Lane mag = select(abs(d) < tiny, tiny, abs(d));
-    return select(d < zero, -(Lane(1.f) / mag), Lane(1.f) / mag);
+    return select(d < zero, negate(Lane(1.f) / mag), Lane(1.f) / mag);
   };
   const Vec3<Lane> inv = {safe_inv(r.dir.x), safe_inv(r.dir.y), safe_inv(r.dir.z)};
   auto reach = [&](int k, const Lane& o) {

@@ -37,8 +37,8 @@ struct NaiveMethod {
     using xsimd::sqrt;
     const Lane root = sqrt(disc);
     const Lane two_a = Lane(2.f) * a;
-    const Lane near_t = (-b - root) / two_a;
-    const Lane far_t = (-b + root) / two_a;
+    const Lane near_t = (negate(b) - root) / two_a;
+    const Lane far_t = (negate(b) + root) / two_a;
     t = select(near_t >= r.tmin, near_t, far_t);
     return hit && (t >= r.tmin) && (t < tmax);
   }

@@ -67,7 +67,7 @@ struct PreciseMethod {
       using xsimd::copysign;
       using xsimd::sqrt;
       const D root = sqrt(select(disc >= D(0.0), disc, D(0.0)) * a);
-      const D big = -(b + copysign(root, b));
+      const D big = negate(b + copysign(root, b));
       const D q = big * inv_a;
       const D t0 = (dot(f, f) - radius * radius) / big;
       const D near_t = select(t0 < q, t0, q);
@@ -103,7 +103,7 @@ struct PreciseMethod {
       const D disc = radius * radius - dot(perp, perp);
       using xsimd::sqrt;
       const D root = sqrt(select(disc > D(0.0), disc, D(0.0)) * inv_a);
-      const D along = select(load_as_double<D>(th + p) + b < D(0.0), -root, root);
+      const D along = select(load_as_double<D>(th + p) + b < D(0.0), negate(root), root);
       const Vec3<D> n = perp + d * along;
       const D len = sqrt(dot(n, n));
       store_as_float(n.x / len, nx + p), store_as_float(n.y / len, ny + p), store_as_float(n.z / len, nz + p);

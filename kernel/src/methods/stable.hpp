@@ -57,7 +57,7 @@ struct StableMethod {
     // Stable roots: no -b + sqrt(disc) subtraction of nearly equal numbers.
     using xsimd::copysign;
     using xsimd::sqrt;
-    const Lane q = -(b + copysign(sqrt(disc), b));
+    const Lane q = negate(b + copysign(sqrt(disc), b));
     const Lane t0 = c / q;
     const Lane near_t = select(t0 < q, t0, q);
     const Lane far_t = select(t0 < q, q, t0);
@@ -75,7 +75,7 @@ struct StableMethod {
     const Vec3<Lane> perp = f - r.dir * b;
     const Lane disc = s.radius2 - dot(perp, perp);
     const Lane root = sqrt(select(disc > Lane(0.f), disc, Lane(0.f)));
-    const Lane along = select(t + b < Lane(0.f), -root, root);
+    const Lane along = select(t + b < Lane(0.f), negate(root), root);
     const Vec3<Lane> n = perp + r.dir * along;
     const Lane len = sqrt(dot(n, n));
     return {n.x / len, n.y / len, n.z / len};
