@@ -1,17 +1,23 @@
-// Degenerate scenes: empty, one sphere repeated 100,000 times at one place
-// (ties go to the lowest index), spheres all on one line; judged against the
-// __float128 reference and compared bit for bit across paths.
+// Degenerate scenes: empty, one sphere repeated a million times at one place
+// (ties go to the lowest index), spheres all on one line, and running out of
+// memory; judged against the __float128 reference and compared bit for bit
+// across paths.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <fstream>
 
 #include "hardening_support.hpp"
 
 namespace raypack::hardening {
 namespace {
 
-constexpr std::size_t kRepeats = 100000;
+constexpr std::size_t kRepeats = 1000000;
 
 TEST(DegenerateScene, EmptySceneMissesEverythingAndRendersBackground) {
   Scene scene;
@@ -129,6 +135,62 @@ TEST(DegenerateScene, SpheresOnOneLine) {
       }
     }
   }
+}
+
+/// Bytes of address space this process has mapped (/proc/self/statm).
+std::size_t mapped_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  std::size_t pages = 0;
+  statm >> pages;
+  return pages * std::size_t(sysconf(_SC_PAGESIZE));
+}
+
+bool limit_address_space(rlim_t bytes) {
+  rlimit r{};
+  if (getrlimit(RLIMIT_AS, &r) != 0) return false;
+  r.rlim_cur = bytes == RLIM_INFINITY ? r.rlim_max : bytes;
+  return setrlimit(RLIMIT_AS, &r) == 0;
+}
+
+/// The child of the death test below: exits 0 when every step went as the
+/// API promises, or with the number of the step that did not (and says why).
+[[noreturn]] void out_of_memory_child() {
+  constexpr std::size_t n = 2000000;
+  std::vector<float> cx(n), cy(n), cz(n), r(n, 0.001f);
+  for (std::size_t i = 0; i < n; ++i)  // distinct spheres, so none collapse as duplicates
+    cx[i] = float(i % 2000) * 0.01f, cy[i] = float(i / 2000) * 0.01f, cz[i] = -5.f;
+  Scene scene;
+  if (!scene.add_spheres(n, cx.data(), cy.data(), cz.data(), r.data()).ok()) std::_Exit(2);
+  // From here on only 16 MB more may be mapped: commit needs 72 MB for the SoA copy alone.
+  if (!limit_address_space(mapped_bytes() + (16u << 20))) std::_Exit(3);
+  const Status commit = scene.commit();
+  if (commit.code != StatusCode::OutOfMemory || commit.message.find("out of memory") == std::string::npos) {
+    std::fprintf(stderr, "commit under the limit: code %d, '%s'\n", int(commit.code), commit.message.c_str());
+    std::_Exit(4);
+  }
+  const Status more = scene.add_spheres(n, cx.data(), cy.data(), cz.data(), r.data());
+  if (more.code != StatusCode::OutOfMemory || scene.sphere_count() != n) {
+    std::fprintf(stderr, "add under the limit: code %d, %zu spheres\n", int(more.code), scene.sphere_count());
+    std::_Exit(5);
+  }
+  // With the limit lifted the same scene commits and renders: nothing was left half-done.
+  if (!limit_address_space(RLIM_INFINITY)) std::_Exit(6);
+  if (!scene.commit().ok()) std::_Exit(7);
+  Camera cam;
+  cam.width = 8, cam.height = 8;
+  std::vector<float> rgb(8 * 8 * 3);
+  if (!render(scene, cam, RenderOptions{}, rgb.data()).ok()) std::_Exit(8);
+  std::_Exit(0);
+}
+
+TEST(DegenerateScene, OutOfMemoryIsAStatusAndTheSceneStaysUsable) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer maps its shadow memory up front and aborts when an address-space "
+                  "limit refuses more; the limit would test ASan, not raypack";
+#else
+  ::testing::FLAGS_gtest_death_test_style = "threadsafe";
+  EXPECT_EXIT(out_of_memory_child(), ::testing::ExitedWithCode(0), "");
+#endif
 }
 
 }  // namespace
