@@ -183,6 +183,15 @@ BenchScene& bench_scene(const std::string& name) {
   return *cache.emplace(name, std::move(s)).first->second;
 }
 
+const tools::SceneDesc& bench_scene_desc(const std::string& name) {
+  static std::map<std::string, tools::SceneDesc> cache;
+  auto it = cache.find(name);
+  if (it != cache.end()) return it->second;
+  tools::SceneDesc desc;
+  if (!tools::builtin_scene(name, 1, &desc)) throw std::runtime_error("unknown scene " + name);
+  return cache.emplace(name, std::move(desc)).first->second;
+}
+
 std::size_t scene_sphere_count(const std::string& name) {
   if (name == "default") return tools::default_scene().spheres.size();
   const std::size_t dash = name.rfind('-');

@@ -60,6 +60,9 @@ struct BenchScene {
 /// The built-in scene `name` (seed 1, as the tests use), built on first use;
 /// `reference_accel` is brute force when `brute_force_ok(name)` says so.
 BenchScene& bench_scene(const std::string& name);
+/// Only the description of a built-in scene (seed 1, as bench_scene uses),
+/// made once: for the build family, which builds its own scenes.
+const tools::SceneDesc& bench_scene_desc(const std::string& name);
 /// Its sphere count without building it (for deciding what runs).
 std::size_t scene_sphere_count(const std::string& name);
 

@@ -115,6 +115,18 @@ void bm_embree_occlude(benchmark::State& state, std::string scene_name, embree::
   state.counters["shadow_rays_per_s"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
   label_reference(state, s.reference_accel);
 }
+
+/// Embree's scene build on a device of `threads` threads: the vertex buffer
+/// filled and rtcCommitScene, as EmbreeScene times it.
+void bm_embree_build(benchmark::State& state, std::string scene_name, unsigned threads) {
+  const tools::SceneDesc& desc = bench_scene_desc(scene_name);
+  for (auto _ : state) {
+    const embree::EmbreeScene e(desc, threads);
+    state.SetIterationTime(e.build_seconds());
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(desc.spheres.size()));
+  state.counters["spheres"] = double(desc.spheres.size());
+}
 #endif
 
 }  // namespace
@@ -146,6 +158,13 @@ void register_baseline_families() {
         const std::string oname = bench_name("occlude", "embree", embree::api_name(api), scene, threads);
         timing(benchmark::RegisterBenchmark(oname.c_str(), bm_embree_occlude, scene, api, threads, oname), threads);
       }
+  for (const std::string& scene : cfg.build_scenes)
+    for (unsigned threads : cfg.thread_counts) {
+      const std::string name = bench_name("build", "embree", "bvh", scene, threads);
+      benchmark::RegisterBenchmark(name.c_str(), bm_embree_build, scene, threads)
+          ->UseManualTime()
+          ->Unit(benchmark::kMillisecond);
+    }
 #else
   register_skipped("render/embree/none/all/threads:1",
                    "built without Embree: CMake found no embree 3 (install libembree-dev and re-run cmake)");

@@ -1,5 +1,7 @@
 // raypack's families: the whole render, shading without occlusion rays,
-// intersection and occlusion of ray streams; every ISA and method.
+// intersection and occlusion of ray streams; every ISA and method; and the
+// scene build (add_spheres + commit, BVH included).
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -124,6 +126,37 @@ void bm_occlude(benchmark::State& state, std::string scene_name, Isa isa, Method
   label_reference(state, s.reference_accel);
 }
 
+/// add_spheres + commit of the scene's spheres, the BVH built on `threads`
+/// threads: what Embree's figure covers too (buffer filled, scene committed).
+/// Manual time (the scene's teardown is not counted); the tree's bytes per
+/// sphere as a counter.
+void bm_build(benchmark::State& state, std::string scene_name, unsigned threads) {
+  const tools::SceneDesc& desc = bench_scene_desc(scene_name);
+  const std::size_t n = desc.spheres.size();
+  std::vector<float> soa[4];
+  for (auto& v : soa) v.reserve(n);
+  for (const Sphere& sp : desc.spheres)
+    soa[0].push_back(sp.center[0]), soa[1].push_back(sp.center[1]), soa[2].push_back(sp.center[2]),
+        soa[3].push_back(sp.radius);
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    Scene scene;
+    Status st = scene.add_spheres(n, soa[0].data(), soa[1].data(), soa[2].data(), soa[3].data());
+    if (st.ok()) st = scene.commit(threads);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!st.ok()) {
+      state.SkipWithError(("commit: " + st.message).c_str());
+      return;
+    }
+    state.SetIterationTime(seconds);
+    bytes = scene.accel_bytes();
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(n));
+  state.counters["spheres"] = double(n);
+  state.counters["bytes_per_sphere"] = double(bytes) / double(n);
+}
+
 /// Registers one raypack benchmark unless the ISA is missing or brute force would take too long.
 template <class Fn>
 void add(const std::string& family, const std::string& scene, Isa isa, Method method, Accel accel,
@@ -180,6 +213,13 @@ void register_raypack_families() {
               });
           }
       }
+  for (const std::string& scene : cfg.build_scenes)
+    for (unsigned threads : cfg.thread_counts) {
+      const std::string name = bench_name("build", "raypack", "bvh", scene, threads);
+      benchmark::RegisterBenchmark(name.c_str(), bm_build, scene, threads)
+          ->UseManualTime()
+          ->Unit(benchmark::kMillisecond);
+    }
 }
 
 }  // namespace raypack::bench

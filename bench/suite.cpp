@@ -17,6 +17,7 @@ SuiteConfig make_suite(SuiteSize size) {
     c.render_scenes = {"random-1", "random-64", "points-512", "default"};
     c.method_scenes = {"default"};
     c.stream_scenes = {"random-256"};
+    c.build_scenes = {"random-65536", "random-1048576"};
     c.max_frame_seconds = 3.0;
   } else {
     // 65,536 and 1,048,576 spheres run through the BVH (raypack's and Embree's);
@@ -26,6 +27,7 @@ SuiteConfig make_suite(SuiteSize size) {
     c.method_scenes = {"random-64", "random-256", "points-512", "default"};
     c.stream_scenes = {"random-1",   "random-8",    "random-64",   "random-256",
                        "random-512", "random-4096", "random-65536"};
+    c.build_scenes = {"random-4096", "random-65536", "random-1048576"};
     c.max_frame_seconds = 12.0;
   }
   return c;

@@ -19,6 +19,7 @@ struct SuiteConfig {
   std::vector<std::string> render_scenes;     ///< the whole-render and shading families
   std::vector<std::string> method_scenes;     ///< where naive/geometric/precise also run
   std::vector<std::string> stream_scenes;     ///< intersection and occlusion families
+  std::vector<std::string> build_scenes;      ///< scene build (spheres in, BVH built)
   std::vector<unsigned> thread_counts;        ///< 1 and all cores
   double max_frame_seconds = 0.0;             ///< longer estimated frames are marked, not run
 };

@@ -140,7 +140,9 @@ Status Scene::set_background(float r, float g, float b) {
   return {};
 }
 
-Status Scene::commit() {
+Status Scene::commit() { return commit(0); }
+
+Status Scene::commit(unsigned build_threads) {
   if (Status s = check_not_committed(*data_); !s.ok()) return s;
   detail::SceneData& d = *data_;
   const std::size_t n = d.spheres.size();
@@ -185,7 +187,7 @@ Status Scene::commit() {
   }
   try {
     if (n > 0) d.bvh = detail::build_bvh(n, d.cx.data(), d.cy.data(), d.cz.data(), d.radius.data(),
-                                         d.radius2.data(), d.inv_radius.data());
+                                         d.radius2.data(), d.inv_radius.data(), build_threads);
   } catch (const std::bad_alloc&) {
     return {StatusCode::OutOfMemory, "commit: out of memory building the BVH over " + std::to_string(n) + " spheres"};
   }
@@ -199,6 +201,7 @@ Status Scene::commit() {
 }
 
 bool Scene::committed() const { return data_->committed; }
+std::size_t Scene::accel_bytes() const { return data_->bvh ? data_->bvh->bytes() : 0; }
 std::size_t Scene::sphere_count() const {
   return data_->committed ? data_->sphere_count : data_->spheres.size();
 }

@@ -151,6 +151,31 @@ TEST(FuzzRegressions, NegatedZeroSameOnEveryPath) {
   }
 }
 
+// Found by fuzz_c_api (regressions/c_api/naive_normal_at_centre-*): a sphere
+// of radius 1e-10 seen from 2.3 away, aimed at its centre. The naive and
+// geometric methods accept it (c = |f|² - r² lost r²) with the hit point
+// computed at the centre itself, and normalize(P - C) was 0/0 = NaN.
+TEST(FuzzRegressions, TextbookNormalsStayFiniteAtTheCentre) {
+  Scene scene;
+  Sphere s;
+  s.center[0] = s.center[1] = s.center[2] = 5.8125f;
+  s.radius = 0x1.b7cdfep-34f;
+  ASSERT_TRUE(scene.add_sphere(s).ok());
+  ASSERT_TRUE(scene.commit().ok());
+  Rays rays;
+  rays.add(hardening::ray(4.5f, 4.5f, 4.5f, 4.5f, 4.5f, 4.5f));
+  for (Isa isa : supported_isas())
+    for (Method method : {Method::Naive, Method::Geometric}) {
+      float t = 0, nx = 0, ny = 0, nz = 0;
+      int32_t id = -2;
+      ASSERT_TRUE(intersect(scene, isa, method, 1, rays.view(), HitStream{&t, &id, &nx, &ny, &nz}).ok());
+      if (id < 0) continue;  // a miss is right too
+      const double len2 = double(nx) * nx + double(ny) * ny + double(nz) * nz;
+      EXPECT_NEAR(len2, 1.0, 1e-6) << isa_name(isa) << " " << method_name(method) << ": normal " << nx << " " << ny
+                                   << " " << nz;
+    }
+}
+
 TEST(FuzzRegressions, SceneFileCorpus) { replay("scene_file", fuzz::scene_file_one_input); }
 
 TEST(FuzzRegressions, CApiCorpus) { replay("c_api", fuzz::c_api_one_input); }

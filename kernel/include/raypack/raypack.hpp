@@ -103,12 +103,19 @@ class Scene {
   Status add_distant_light(const DistantLight& light);
   /// Colour of rays that hit nothing; any finite value (a negative one can mark misses).
   Status set_background(float r, float g, float b);
-  /// Lays the data out for the kernels; the scene is read-only afterwards.
+  /// Lays the data out for the kernels and builds the BVH on all cores; the
+  /// scene is read-only afterwards.
   Status commit();
+  /// commit() with the BVH built on at most `build_threads` threads (0: all
+  /// cores). The tree is the same for any thread count.
+  Status commit(unsigned build_threads);
 
   bool committed() const;
   std::size_t sphere_count() const;
   std::size_t light_count() const;
+  /// Bytes held by the acceleration structure (the BVH's nodes and leaf
+  /// copies of the spheres); 0 before commit.
+  std::size_t accel_bytes() const;
 
   const detail::SceneData& data() const { return *data_; }
 

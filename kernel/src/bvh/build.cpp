@@ -1,11 +1,18 @@
 // Binned-SAH build of the 8-wide sphere BVH: each node takes the child with the
 // largest surface area and splits it until it has 8 children or every child
-// would rather be a leaf (as Embree's BVH8 builders do). One thread, so the
-// tree depends only on the spheres.
+// would rather be a leaf (as Embree's BVH8 builders do). The root's subtrees
+// are built on worker threads, each into its own arrays, and spliced in child
+// order: exactly the serial depth-first layout, so the tree depends only on
+// the spheres, never on the thread count.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <limits>
+#include <mutex>
+#include <system_error>
+#include <thread>
 
 #include <emmintrin.h>  // SSE2: part of the x86-64 baseline, no ISA flag needed
 
@@ -83,11 +90,20 @@ class Builder {
     bool leaf;
   };
 
-  /// The root node: always a node, even over a single leaf.
-  void build_root(const Range& range) { build_node(make_child(range, 0), 0); }
+  /// The root node (always a node, even over a single leaf) and the tree
+  /// below it, its subtrees on up to `threads` threads.
+  void build_root(const Range& range, unsigned threads);
 
  private:
+  /// Splits `first` into up to 8 children (the node's layout, nothing emitted).
+  std::size_t plan_node(const Child& first, std::size_t depth, Child (&children)[kBvhWidth]);
   uint32_t build_node(const Child& first, std::size_t depth);
+  static bool is_inner(const Child& c) { return !(c.leaf || c.range.size() <= kBvhMaxLeaf); }
+  void write_node(uint32_t index, const Child (&children)[kBvhWidth], std::size_t count,
+                  const uint32_t (&refs)[kBvhWidth]);
+  /// Appends a subtree built into its own Bvh (node 0 its root), moving its
+  /// node and leaf references by where it lands; returns its root's index.
+  uint32_t splice(const Bvh& sub);
 
   void bounds(Range& r) const {
     const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
@@ -257,11 +273,7 @@ void Builder::apply_split(const Range& r, const Split& s, Range& left, Range& ri
   bounds(right);
 }
 
-uint32_t Builder::build_node(const Child& first, std::size_t depth) {
-  const uint32_t index = uint32_t(bvh_.nodes.size());
-  bvh_.nodes.emplace_back();
-  bvh_.depth = std::max(bvh_.depth, depth + 1);
-  Child children[kBvhWidth];
+std::size_t Builder::plan_node(const Child& first, std::size_t depth, Child (&children)[kBvhWidth]) {
   std::size_t count = 1;
   children[0] = first;
   while (count < kBvhWidth) {
@@ -277,11 +289,12 @@ uint32_t Builder::build_node(const Child& first, std::size_t depth) {
     children[pick] = make_child(left, depth + 1);
     children[count++] = make_child(right, depth + 1);
   }
-  uint32_t refs[kBvhWidth];
-  for (std::size_t c = 0; c < count; ++c)
-    refs[c] = children[c].leaf || children[c].range.size() <= kBvhMaxLeaf ? emit_leaf(children[c].range)
-                               : build_node(children[c], depth + 1);
-  BvhNode& node = bvh_.nodes[index];  // after the recursion: the vector may have grown
+  return count;
+}
+
+void Builder::write_node(uint32_t index, const Child (&children)[kBvhWidth], std::size_t count,
+                         const uint32_t (&refs)[kBvhWidth]) {
+  BvhNode& node = bvh_.nodes[index];  // after any recursion: the vector may have grown
   for (std::size_t c = 0; c < kBvhWidth; ++c) {
     const Box& b = children[c < count ? c : 0].range.box;
     node.lo_x[c] = b.lo[0], node.lo_y[c] = b.lo[1], node.lo_z[c] = b.lo[2];
@@ -289,7 +302,100 @@ uint32_t Builder::build_node(const Child& first, std::size_t depth) {
     node.child[c] = c < count ? refs[c] : refs[0];
   }
   node.count = uint32_t(count);
+}
+
+uint32_t Builder::build_node(const Child& first, std::size_t depth) {
+  const uint32_t index = uint32_t(bvh_.nodes.size());
+  bvh_.nodes.emplace_back();
+  bvh_.depth = std::max(bvh_.depth, depth + 1);
+  Child children[kBvhWidth];
+  const std::size_t count = plan_node(first, depth, children);
+  uint32_t refs[kBvhWidth] = {};
+  for (std::size_t c = 0; c < count; ++c)
+    refs[c] = is_inner(children[c]) ? build_node(children[c], depth + 1) : emit_leaf(children[c].range);
+  write_node(index, children, count, refs);
   return index;
+}
+
+uint32_t Builder::splice(const Bvh& sub) {
+  const uint32_t node_base = uint32_t(bvh_.nodes.size());
+  const uint32_t sphere_base = uint32_t(bvh_.spheres.size());
+  for (BvhNode node : sub.nodes) {
+    for (std::size_t c = 0; c < kBvhWidth; ++c) {
+      const uint32_t ref = node.child[c];
+      node.child[c] = BvhRef::is_leaf(ref) ? BvhRef::leaf(BvhRef::first(ref) + sphere_base, BvhRef::count(ref))
+                                           : ref + node_base;
+    }
+    bvh_.nodes.push_back(node);
+  }
+  bvh_.spheres.insert(bvh_.spheres.end(), sub.spheres.begin(), sub.spheres.end());
+  bvh_.depth = std::max(bvh_.depth, sub.depth);
+  return node_base;
+}
+
+void Builder::build_root(const Range& range, unsigned threads) {
+  bvh_.nodes.emplace_back();
+  bvh_.depth = 1;
+  Child children[kBvhWidth];
+  const std::size_t count = plan_node(make_child(range, 0), 0, children);
+  // Each inner child's subtree goes into its own Bvh; the children's prim
+  // ranges are disjoint, so the builders never touch the same prims.
+  Bvh subtrees[kBvhWidth];
+  std::size_t jobs[kBvhWidth], job_count = 0;
+  for (std::size_t c = 0; c < count; ++c)
+    if (is_inner(children[c])) jobs[job_count++] = c;
+  // Largest first, so the threads finish at about the same time (an
+  // insertion sort of at most 8: std::sort trips g++ 12's -Warray-bounds here).
+  for (std::size_t i = 1; i < job_count; ++i)
+    for (std::size_t j = i; j > 0 && children[jobs[j]].range.size() > children[jobs[j - 1]].range.size(); --j)
+      std::swap(jobs[j], jobs[j - 1]);
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&] {
+    for (std::size_t j; (j = next.fetch_add(1)) < job_count;) {
+      try {
+        const std::size_t c = jobs[j];
+        // Measured: about n / 16 nodes (full nodes, leaves of 2 to 4 spheres).
+        subtrees[c].nodes.reserve(children[c].range.size() / 12 + 8);
+        subtrees[c].spheres.reserve(children[c].range.size());
+        Builder sub(prims_, subtrees[c], spheres_);
+        sub.build_node(children[c], 1);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  const unsigned workers = unsigned(std::min<std::size_t>(threads, job_count));
+  for (unsigned w = 1; w < workers; ++w) {
+    try {
+      pool.emplace_back(work);
+    } catch (const std::system_error&) {
+      break;  // fewer threads than asked: the others share the jobs
+    }
+  }
+  work();
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  // Splice in child order: leaves and subtrees land where the serial
+  // depth-first build puts them.
+  std::size_t nodes = bvh_.nodes.size(), spheres = bvh_.spheres.size();
+  for (std::size_t c = 0; c < count; ++c)
+    nodes += subtrees[c].nodes.size(), spheres += is_inner(children[c]) ? subtrees[c].spheres.size() : children[c].range.size();
+  bvh_.nodes.reserve(nodes);
+  bvh_.spheres.reserve(spheres);
+  uint32_t refs[kBvhWidth] = {};
+  for (std::size_t c = 0; c < count; ++c) {
+    if (is_inner(children[c])) {
+      refs[c] = splice(subtrees[c]);
+      subtrees[c] = Bvh{};  // give the memory back as soon as it is copied
+    } else {
+      refs[c] = emit_leaf(children[c].range);
+    }
+  }
+  write_node(0, children, count, refs);
 }
 
 /// c - r and c + r rounded outward (one float step, enough after one
@@ -309,7 +415,8 @@ float up(float v) { return step(v, true); }
 }  // namespace
 
 std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* cy, const float* cz,
-                               const float* radius, const float* radius2, const float* inv_radius) {
+                               const float* radius, const float* radius2, const float* inv_radius,
+                               unsigned threads) {
   auto bvh = std::make_unique<Bvh>();
   if (count == 0 || count > BvhRef::kFirstMask) return count == 0 ? std::move(bvh) : nullptr;
   std::vector<Prim> prims(count);
@@ -320,14 +427,12 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
     p.id = uint32_t(i);
     p.pad = 0.f;
   }
-  // Measured: about n / 16 nodes (full nodes, leaves of 2 to 4 spheres).
-  bvh->nodes.reserve(count / 12 + 8);
-  bvh->spheres.reserve(count);
   const float* spheres[4] = {cx, cy, cz, radius};
   Builder builder(prims, *bvh, spheres);
   const Range all = builder.whole();
   for (int k = 0; k < 3; ++k) bvh->root_lo[k] = all.box.lo[k], bvh->root_hi[k] = all.box.hi[k];
-  builder.build_root(all);
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  builder.build_root(all, threads);
   for (BvhSphere& s : bvh->spheres) {
     const std::size_t i = std::size_t(s.id);
     s = BvhSphere{cx[i], cy[i], cz[i], radius[i], radius2[i], inv_radius[i], s.id, 0.f};

@@ -67,11 +67,12 @@ struct Bvh {
   }
 };
 
-/// Builds the tree over spheres [0, count) of SoA arrays (binned SAH, one
-/// thread, deterministic). Throws std::bad_alloc when memory runs out.
+/// Builds the tree over spheres [0, count) of SoA arrays (binned SAH) on up
+/// to `threads` threads (0: all cores). The tree is the same bytes for any
+/// thread count. Throws std::bad_alloc when memory runs out.
 std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* cy,
                                const float* cz, const float* radius, const float* radius2,
-                               const float* inv_radius);
+                               const float* inv_radius, unsigned threads);
 
 /// Scenes with more spheres than this render faster through the BVH.
 /// Measured (random-N, 1024x768, Lambert + shadows, one thread, CPU time):

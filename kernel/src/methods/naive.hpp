@@ -9,14 +9,20 @@
 
 namespace raypack::RAYPACK_ISA {
 
-/// Normal as the textbook computes it: normalize(o + t·d - c).
+/// Normal as the textbook computes it: normalize(o + t·d - c). When these
+/// methods accept a sphere far smaller than its distance (c = |f|² - r² has
+/// lost r²), the computed hit point can be the centre itself; the normal is
+/// then -d, facing the ray, instead of 0/0.
 template <class Lane>
 inline Vec3<Lane> normal_from_hit_point(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
                                         const Lane& t) {
   using xsimd::sqrt;
   const Vec3<Lane> n = (r.org + r.dir * t) - s.center;
   const Lane len = sqrt(dot(n, n));
-  return {n.x / len, n.y / len, n.z / len};
+  const MaskOf<Lane> degenerate = !(len > Lane(0.f));
+  const Lane safe = select(degenerate, Lane(1.f), len);
+  return select(degenerate, Vec3<Lane>{negate(r.dir.x), negate(r.dir.y), negate(r.dir.z)},
+                Vec3<Lane>{n.x / safe, n.y / safe, n.z / safe});
 }
 
 struct NaiveMethod {

@@ -1,0 +1,89 @@
+// The BVH build: the same tree, byte for byte, for any number of build
+// threads, and within the memory bound of 64 bytes a sphere. The tree is read
+// through Scene::data() (kernel/src/scene.hpp), the layout the kernels see.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "scene.hpp"
+#include "scenes/scene_desc.hpp"
+#include "test_support.hpp"
+
+namespace raypack::testing {
+namespace {
+
+/// The scene built in one add_spheres call and committed on `threads` threads.
+Scene committed(const tools::SceneDesc& desc, unsigned threads) {
+  std::vector<float> soa[4];
+  for (const Sphere& s : desc.spheres)
+    soa[0].push_back(s.center[0]), soa[1].push_back(s.center[1]), soa[2].push_back(s.center[2]),
+        soa[3].push_back(s.radius);
+  Scene scene;
+  EXPECT_TRUE(scene.add_spheres(desc.spheres.size(), soa[0].data(), soa[1].data(), soa[2].data(), soa[3].data()).ok());
+  EXPECT_TRUE(scene.commit(threads).ok());
+  return scene;
+}
+
+void expect_same_tree(const detail::Bvh& a, const detail::Bvh& b, const std::string& what) {
+  ASSERT_EQ(a.nodes.size(), b.nodes.size()) << what;
+  ASSERT_EQ(a.spheres.size(), b.spheres.size()) << what;
+  EXPECT_EQ(a.depth, b.depth) << what;
+  EXPECT_EQ(std::memcmp(a.nodes.data(), b.nodes.data(), a.nodes.size() * sizeof(detail::BvhNode)), 0) << what;
+  EXPECT_EQ(std::memcmp(a.spheres.data(), b.spheres.data(), a.spheres.size() * sizeof(detail::BvhSphere)), 0)
+      << what;
+  EXPECT_EQ(std::memcmp(a.root_lo, b.root_lo, sizeof a.root_lo), 0) << what;
+  EXPECT_EQ(std::memcmp(a.root_hi, b.root_hi, sizeof a.root_hi), 0) << what;
+}
+
+TEST(BvhBuild, SameTreeForAnyThreadCount) {
+  for (std::size_t n : {1u, 9u, 70u, 5000u, 60000u}) {
+    tools::SceneDesc desc;
+    ASSERT_TRUE(tools::builtin_scene("random-" + std::to_string(n), 3, &desc));
+    const Scene one = committed(desc, 1);
+    ASSERT_NE(one.data().bvh, nullptr);
+    EXPECT_GT(one.data().bvh->nodes.size(), 0u);
+    for (unsigned threads : {0u, 2u, 3u, 8u, 64u}) {
+      const Scene many = committed(desc, threads);
+      ASSERT_NE(many.data().bvh, nullptr);
+      expect_same_tree(*one.data().bvh, *many.data().bvh,
+                       desc.name + ", " + std::to_string(threads) + " threads against 1");
+    }
+  }
+}
+
+TEST(BvhBuild, EverySphereOnceInTheLeaves) {
+  tools::SceneDesc desc;
+  ASSERT_TRUE(tools::builtin_scene("random-20000", 5, &desc));
+  const Scene scene = committed(desc, 0);
+  const detail::Bvh& bvh = *scene.data().bvh;
+  std::vector<int> seen(desc.spheres.size(), 0);
+  for (const detail::BvhSphere& s : bvh.spheres) {
+    ASSERT_GE(s.id, 0);
+    ASSERT_LT(std::size_t(s.id), seen.size());
+    ++seen[std::size_t(s.id)];
+  }
+  for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], 1) << "sphere " << i;
+  // Every leaf reference points inside the sphere array, every node reference inside the node array.
+  for (const detail::BvhNode& node : bvh.nodes)
+    for (uint32_t c = 0; c < node.count; ++c) {
+      const uint32_t ref = node.child[c];
+      if (detail::BvhRef::is_leaf(ref)) {
+        EXPECT_LE(detail::BvhRef::first(ref) + detail::BvhRef::count(ref), bvh.spheres.size());
+      } else {
+        EXPECT_GT(ref, 0u);
+        EXPECT_LT(ref, bvh.nodes.size());
+      }
+    }
+}
+
+TEST(BvhBuild, AtMost64BytesASphere) {
+  tools::SceneDesc desc;
+  ASSERT_TRUE(tools::builtin_scene("random-200000", 1, &desc));
+  const Scene scene = committed(desc, 0);
+  const double per_sphere = double(scene.accel_bytes()) / double(desc.spheres.size());
+  EXPECT_GT(per_sphere, 32.0);  // at least the leaf copy of each sphere: the figure is real
+  EXPECT_LE(per_sphere, 64.0);
+}
+
+}  // namespace
+}  // namespace raypack::testing
