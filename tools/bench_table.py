@@ -90,6 +90,8 @@ def print_tables(results, out=sys.stdout):
     keys = sorted(results, key=lambda k: (FAMILY_ORDER.index(k[0]) if k[0] in FAMILY_ORDER else 9,
                                           scene_key(k[1]), k[2]))
     for family, scene, threads in keys:
+        if family == "build":
+            continue  # print_build has its own table
         group = results[(family, scene, threads)]
         best = embree_best(group)
         textbook = group.get("textbook scalar")
@@ -115,6 +117,24 @@ def print_tables(results, out=sys.stdout):
             print(line, file=out)
         if best:
             print(f"{'':32s} (embree best API here: {best[0].split()[1]})", file=out)
+
+
+def print_build(results, out=sys.stdout):
+    """Scene build (spheres in, BVH built): raypack against Embree, bytes per sphere."""
+    keys = sorted((k for k in results if k[0] == "build"), key=lambda k: (scene_key(k[1]), k[2]))
+    if not keys:
+        return
+    print("\n== build: add spheres + commit (raypack) / fill buffer + rtcCommitScene (Embree), wall time", file=out)
+    print(f"{'scene':16s} {'threads':>7s} {'raypack ms':>11s} {'embree ms':>10s} {'x embree':>9s} {'B/sphere':>9s}",
+          file=out)
+    for _, scene, threads in keys:
+        g = results[("build", scene, threads)]
+        r, e = g.get("raypack bvh"), g.get("embree bvh")
+        rt = r.get("real_time") if r else None
+        et = e.get("real_time") if e else None
+        # "x embree" > 1 means raypack builds faster.
+        print(f"{scene:16s} {threads:7d} {fmt(rt):>11s} {fmt(et):>10s} {fmt(ratio(et, rt), 2):>9s} "
+              f"{fmt(r.get('bytes_per_sphere') if r else None):>9s}", file=out)
 
 
 def best_raypack(group, accels=("brute", "bvh")):
@@ -178,6 +198,7 @@ def main(argv):
     print("Mrays/s counts primary + shadow rays (items/s); 'primary' counts primary rays only;"
           " one thread: thread CPU time, all cores: wall time")
     print_tables(results)
+    print_build(results)
     print_targets(results)
     if skipped:
         print("\n== skipped (not run, with the reason)")
