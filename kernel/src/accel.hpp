@@ -29,11 +29,17 @@ inline void trace_nearest_camera(const detail::SceneView& s, const detail::Share
   }
 }
 
-/// Any hit, same contract as occluded_any.
+/// Any hit, same contract as occluded_any. `skip` (-1: none) is a sphere
+/// every ray of the packet leaves outward from its surface, towards a light on
+/// the side its normal faces (N·L > 0): a sphere is convex, so such a ray
+/// cannot meet it again, and it is not tested. The occlusion origin's offset
+/// (shade.hpp) already makes the exact test say so, which the acne tests
+/// check, so skipping it changes no result; it saves one exact test per
+/// shadow packet, the one a sphere-filling packet always reached.
 template <class Method, class Lane>
-inline MaskOf<Lane> trace_occluded(const detail::SceneView& s, const RayPacket<Lane>& r) {
-  if (s.bvh != nullptr) return bvh_occluded<Method>(*s.bvh, r);
-  return occluded_any<Method>(s, r);
+inline MaskOf<Lane> trace_occluded(const detail::SceneView& s, const RayPacket<Lane>& r, int32_t skip = -1) {
+  if (s.bvh != nullptr) return bvh_occluded<Method>(*s.bvh, r, skip);
+  return occluded_any<Method>(s, r, skip);
 }
 
 }  // namespace raypack::RAYPACK_ISA

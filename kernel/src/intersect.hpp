@@ -70,12 +70,14 @@ inline void intersect_nearest_shared_origin(const detail::SceneView& s,
 }
 
 /// Lanes for which some sphere lies in [tmin, tmax); stops once every active
-/// lane is blocked.
+/// lane is blocked. Sphere `skip` (-1: none) is not tested: the shading code
+/// passes the sphere a shadow packet leaves (see trace_occluded).
 template <class Method, class Lane>
-inline MaskOf<Lane> occluded_any(const detail::SceneView& s, const RayPacket<Lane>& r) {
+inline MaskOf<Lane> occluded_any(const detail::SceneView& s, const RayPacket<Lane>& r, int32_t skip = -1) {
   const MaskOf<Lane> inactive = !active(r);
   MaskOf<Lane> blocked = no_lanes<Lane>();
   for (std::size_t i = 0; i < s.sphere_count; ++i) {
+    if (int32_t(i) == skip) continue;
     Lane t = r.tmax;
     const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), r.tmax, t);
     if (any(m)) {

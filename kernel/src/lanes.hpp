@@ -17,6 +17,11 @@
 #error "lanes.hpp is for ISA units, which define RAYPACK_ISA"
 #endif
 
+/// For the per-sphere tests called in the brute-force and leaf loops: g++
+/// otherwise keeps them out of line, and the call (arguments through memory,
+/// loop invariants reloaded) costs about as much as the test.
+#define RAYPACK_HOT_INLINE inline __attribute__((always_inline))
+
 namespace raypack::RAYPACK_ISA {
 
 template <class Lane>

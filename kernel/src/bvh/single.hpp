@@ -86,9 +86,9 @@ inline void single_nearest(const detail::Bvh& bvh, const SingleRay& s, float& be
   }
 }
 
-/// Whether some sphere lies in [tmin, tmax) of one ray; stops at the first.
+/// Whether some sphere other than `skip` lies in [tmin, tmax) of one ray; stops at the first.
 template <class Method, class C>
-inline bool single_occluded(const detail::Bvh& bvh, const SingleRay& s) {
+inline bool single_occluded(const detail::Bvh& bvh, const SingleRay& s, int32_t skip) {
   uint32_t stack[detail::kBvhMaxDepth * (detail::kBvhWidth - 1) + 1];
   std::size_t top = 0;
   stack[top++] = 0;
@@ -97,6 +97,7 @@ inline bool single_occluded(const detail::Bvh& bvh, const SingleRay& s) {
     if (detail::BvhRef::is_leaf(ref)) {
       const uint32_t first = detail::BvhRef::first(ref), end = first + detail::BvhRef::count(ref);
       for (uint32_t i = first; i < end; ++i) {
+        if (bvh.spheres[i].id == skip) continue;
         float t = s.ray.tmax;
         if (Method::intersect(s.ray, leaf_sphere(bvh.spheres[i]), s.ray.tmax, t)) return true;
       }

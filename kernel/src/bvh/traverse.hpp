@@ -188,7 +188,7 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
 /// Lanes for which some sphere lies in [tmin, tmax); a lane drops out (its t
 /// range emptied) at its first blocker, the packet once every lane is done.
 template <class Method, class Lane>
-inline MaskOf<Lane> bvh_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& r) {
+inline MaskOf<Lane> bvh_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& r, int32_t skip = -1) {
   const MaskOf<Lane> inactive = !active(r);
   MaskOf<Lane> blocked = inactive && !inactive;
   if (bvh.nodes.empty() || all(inactive)) return blocked;
@@ -198,7 +198,7 @@ inline MaskOf<Lane> bvh_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& 
     constexpr std::size_t W = kWidth<Lane>;
     alignas(64) float flags[W] = {};
     for_each_single(frame, r, !inactive, [&](std::size_t l, const SingleRay& s) {
-      flags[l] = single_occluded<Method, ChildLane<Lane>>(bvh, s) ? 1.f : 0.f;
+      flags[l] = single_occluded<Method, ChildLane<Lane>>(bvh, s, skip) ? 1.f : 0.f;
     });
     return load<Lane>(flags) != Lane(0.f);
   }
@@ -213,6 +213,7 @@ inline MaskOf<Lane> bvh_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& 
     if (detail::BvhRef::is_leaf(ref)) {
       const uint32_t first = detail::BvhRef::first(ref), end = first + detail::BvhRef::count(ref);
       for (uint32_t i = first; i < end; ++i) {
+        if (bvh.spheres[i].id == skip) continue;
         Lane t = r.tmax;  // set by intersect where it returns a hit
         const MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(bvh.spheres[i]), tlimit, t);
         if (!any(m)) continue;

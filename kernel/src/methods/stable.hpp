@@ -19,7 +19,7 @@ struct StableMethod {
   /// Lanes whose ray hits the sphere at some t in [r.tmin, tmax); t gets that
   /// nearest such root (the far root when the near one lies before tmin).
   template <class Lane>
-  static MaskOf<Lane> intersect(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
+  RAYPACK_HOT_INLINE static MaskOf<Lane> intersect(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
                                 const Lane& tmax, Lane& t) {
     // f from centre to origin; b = f·d is the (negated) distance to the foot point.
     const Vec3<Lane> f = r.org - s.center;
@@ -44,7 +44,7 @@ struct StableMethod {
   /// (intersect_nearest_shared_origin). No fused operations, so every path
   /// agrees bit for bit.
   template <class Lane>
-  static MaskOf<Lane> intersect_exact(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
+  RAYPACK_HOT_INLINE static MaskOf<Lane> intersect_exact(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
                                       const Lane& tmax, Lane& t) {
     const Vec3<Lane> f = r.org - s.center;
     const Lane b = dot(f, r.dir);
