@@ -42,11 +42,13 @@ inline RayPacket<Lane> primary_rays(const detail::CameraFrame& cam, const BlockO
   const Vec3<Lane> right = {Lane(cam.right[0]), Lane(cam.right[1]), Lane(cam.right[2])};
   const Vec3<Lane> down = {Lane(cam.down[0]), Lane(cam.down[1]), Lane(cam.down[2])};
   const Vec3<Lane> dir = corner + right * px + down * py;
-  const Lane len = sqrt(dot(dir, dir));
+  // One division and three products (not three divisions): the direction is
+  // unit to a few ulps either way, and every path rounds the same.
+  const Lane inv_len = Lane(1.f) / sqrt(dot(dir, dir));
   const Lane inf(std::numeric_limits<float>::infinity());
   const MaskOf<Lane> inside = (px < Lane(float(x1))) && (py < Lane(float(y1)));
   return {{Lane(cam.origin[0]), Lane(cam.origin[1]), Lane(cam.origin[2])},
-          {dir.x / len, dir.y / len, dir.z / len},
+          {dir.x * inv_len, dir.y * inv_len, dir.z * inv_len},
           select(inside, Lane(0.f), inf),
           select(inside, inf, -inf)};
 }

@@ -77,8 +77,8 @@ struct StableMethod {
     const Lane root = sqrt(select(disc > Lane(0.f), disc, Lane(0.f)));
     const Lane along = select(t + b < Lane(0.f), negate(root), root);
     const Vec3<Lane> n = perp + r.dir * along;
-    const Lane len = sqrt(dot(n, n));
-    return {n.x / len, n.y / len, n.z / len};
+    const Lane inv_len = Lane(1.f) / sqrt(dot(n, n));  // one division, not three
+    return {n.x * inv_len, n.y * inv_len, n.z * inv_len};
   }
 };
 
