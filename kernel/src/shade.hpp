@@ -43,28 +43,6 @@ inline Lane saturate(const Lane& v) {
   return select(v < top, v, top);
 }
 
-/// The sphere every hit lane of the packet hit, or -1 if they hit different ones.
-/// Ids are compared as integers (as floats they are denormals, which a
-/// caller's denormals-are-zero mode would make all equal).
-template <class Lane>
-inline int32_t common_hit_id(const HitPacket<Lane>& hit, const MaskOf<Lane>& hit_mask) {
-  if constexpr (std::is_same_v<Lane, float>) {
-    return hit_mask ? bits_id(hit.id) : -1;
-  } else {
-    constexpr std::size_t W = kWidth<Lane>;
-    alignas(64) float ids[W];
-    store(select(hit_mask, hit.id, Lane(id_bits(-1))), ids);
-    std::size_t k = 0;
-    while (k < W && bits_id(ids[k]) < 0) ++k;  // the first hit lane (the caller saw one)
-    if (k == W) return -1;
-    const int32_t first = bits_id(ids[k]);
-    using I = xsimd::batch<int32_t, typename Lane::arch_type>;
-    // Misses take `first`, so only hit lanes can differ.
-    const I lanes = xsimd::bitwise_cast<I>(select(hit_mask, hit.id, Lane(id_bits(first))));
-    return all(lanes == I(first)) ? first : -1;
-  }
-}
-
 /// Linear RGB of each lane, and the number of occlusion rays cast (in `shadow_rays`).
 template <class Method, class Lane>
 inline Vec3<Lane> shade(const detail::SceneView& s, const detail::RenderSettings& settings,

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "accel.hpp"
+#include "refine.hpp"
 #include "render_settings.hpp"
 
 namespace raypack::RAYPACK_ISA {
@@ -131,6 +132,7 @@ inline void intersect_stream(const detail::SceneView& scene, const detail::Share
     } else {
       trace_nearest<Method>(scene, ray, hit);
     }
+    refine_nearest<Method>(scene, ray, hit);
     const MaskOf<Lane> hit_mask = is_hit(hit);
     store_stream(select(hit_mask, caller_t(hit.t, packet), inf), hits.t, i, n);
     alignas(64) float ids[W];

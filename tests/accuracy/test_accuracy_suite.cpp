@@ -116,6 +116,23 @@ TEST_P(AccuracyOnIsa, StableIsBackwardStable) {
   EXPECT_LE(spread_of(ulps).median, 1.0);
 }
 
+TEST_P(AccuracyOnIsa, StableMeetsFourUlpsP99AwayFromNearSurfaceOrigins) {
+  // The target. Grazing rays and origins deep inside a large sphere
+  // are ill-conditioned in float (tens of ulps: measured p99 15 before);
+  // the stream path refines those hits' t in double (kernel/src/refine.hpp).
+  // Measured: p99 2.3, max 19 (inside_r_1e+04) at 2000 rays per case.
+  std::vector<double> ulps;
+  for (const CaseResult& r : results(Method::Stable, GetParam())) {
+    if (r.near_surface) continue;
+    ulps.insert(ulps.end(), r.t_ulps.begin(), r.t_ulps.end());
+    // Grazing rays were the worst (tangent_64: p99 33, max 90); now a few ulps.
+    if (r.case_name.rfind("tangent_", 0) == 0) {
+      EXPECT_LE(spread_of(r.t_ulps).p99, 4.0) << r.case_name;
+    }
+  }
+  EXPECT_LE(spread_of(ulps).p99, 4.0);
+}
+
 TEST_P(AccuracyOnIsa, PreciseIsCorrectlyRoundedEvenNearAHugeSurface) {
   for (const CaseResult& r : results(Method::Precise, GetParam())) {
     // Double carries 29 bits beyond float: t is the float nearest the reference

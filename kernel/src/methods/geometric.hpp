@@ -12,6 +12,8 @@ namespace raypack::RAYPACK_ISA {
 struct GeometricMethod {
   /// No shared-origin skip: this method's own float behaviour is what it is here to show.
   static constexpr bool kSharedOriginFilter = false;
+  /// No double refinement of t after the nearest hit (refine.hpp).
+  static constexpr bool kRefinesInDouble = false;
 
   template <class Lane>
   static MaskOf<Lane> intersect(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,

@@ -28,6 +28,8 @@ inline Vec3<Lane> normal_from_hit_point(const RayPacket<Lane>& r, const SphereLa
 struct NaiveMethod {
   /// No shared-origin skip: this method's own float behaviour is what it is here to show.
   static constexpr bool kSharedOriginFilter = false;
+  /// No double refinement of t after the nearest hit (refine.hpp).
+  static constexpr bool kRefinesInDouble = false;
 
   template <class Lane>
   static MaskOf<Lane> intersect(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,

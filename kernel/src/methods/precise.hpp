@@ -15,6 +15,8 @@ namespace raypack::RAYPACK_ISA {
 struct PreciseMethod {
   /// The shared-origin sphere skip (intersect.hpp) is conservative for this method.
   static constexpr bool kSharedOriginFilter = true;
+  /// Its t is already from double steps: no refinement after the nearest hit (refine.hpp).
+  static constexpr bool kRefinesInDouble = false;
 
   template <class Lane>
   static MaskOf<Lane> intersect(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,

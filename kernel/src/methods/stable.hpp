@@ -15,6 +15,8 @@ namespace raypack::RAYPACK_ISA {
 struct StableMethod {
   /// The shared-origin sphere skip (intersect.hpp) is conservative for this method.
   static constexpr bool kSharedOriginFilter = true;
+  /// trace_nearest refines the t of ill-conditioned hits in double (refine.hpp).
+  static constexpr bool kRefinesInDouble = true;
 
   /// Lanes whose ray hits the sphere at some t in [r.tmin, tmax); t gets that
   /// nearest such root (the far root when the near one lies before tmin).
