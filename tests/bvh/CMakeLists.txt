@@ -5,9 +5,11 @@ add_executable(raypack_bvh_tests
   bvh_rays.cpp
   test_bvh_agreement.cpp
   test_bvh_build.cpp
-  test_bvh_degenerate.cpp)
+  test_bvh_degenerate.cpp
+  test_lane_helpers.cpp)
 target_link_libraries(raypack_bvh_tests PRIVATE raypack_test_support GTest::gtest_main)
 target_compile_options(raypack_bvh_tests PRIVATE -Wall -Wextra)
-# test_bvh_build.cpp reads the built tree through Scene::data() (kernel/src/scene.hpp).
+# test_bvh_build.cpp reads the built tree through Scene::data() (kernel/src/scene.hpp);
+# test_lane_helpers.cpp checks the scalar helpers of kernel/src/lanes.hpp.
 target_include_directories(raypack_bvh_tests PRIVATE ${PROJECT_SOURCE_DIR}/kernel/src)
 gtest_discover_tests(raypack_bvh_tests NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
