@@ -44,9 +44,13 @@ inline StreamPacket<Lane> load_stream_packet(const RayStream& rays, std::size_t 
   using xsimd::sqrt;
   const Vec3<Lane> d = {v[3], v[4], v[5]};
   const Lane length = sqrt(dot(d, d));
-  // The kernels' tmax is exclusive; the stream's tfar is inclusive.
-  return {{{v[0], v[1], v[2]}, {d.x / length, d.y / length, d.z / length}, v[6] * length,
-           next_up(v[7] * length)},
+  // The kernels' tmax is exclusive; the stream's tfar is inclusive. A range
+  // the caller gave empty (tnear > tfar) stays empty: scaled by |d| the two
+  // could round together (a denormal tnear over tfar = 0 both become 0).
+  const Lane inf(std::numeric_limits<float>::infinity());
+  const MaskOf<Lane> empty = !(v[6] <= v[7]);
+  return {{{v[0], v[1], v[2]}, {d.x / length, d.y / length, d.z / length}, select(empty, inf, v[6] * length),
+           select(empty, -inf, next_up(v[7] * length))},
           length, v[6], v[7]};
 }
 

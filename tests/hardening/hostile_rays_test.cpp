@@ -120,6 +120,11 @@ const std::vector<QuadSphere> kTarget = {sphere(0, 0, -5, 1), sphere(0.5f, 0, -9
 const HostileRay kHostileRays[] = {
     {"plain", ray(0, 0, 0, 0, 0, -1), false, false},
     {"tnear_greater_than_tfar", ray(0, 0, 0, 0, 0, -1, 10, 1), false, false},
+    // Scaled by |d| = 0.5, tnear = 2^-149 rounds to 0 = tfar: the empty range
+    // must stay empty (a fuzzed stream got a hit at t = 0 < tnear from a ray
+    // starting on a sphere).
+    {"empty_range_denormal_tnear_over_zero", ray(0, 0, -4, 0, 0, 0.5f, 1e-45f, 0), false, false},
+    {"empty_range_denormal_tnear_inward", ray(0, 0, -4, 0, 0, -0.5f, 1e-45f, 0), false, false},
     {"tnear_equals_tfar_at_hit", ray(0, 0, 0, 0, 0, -1, 4, 4), true, false},
     {"tnear_equals_tfar_no_hit", ray(0, 0, 0, 0, 0, -1, 4.5f, 4.5f), false, false},
     {"tnear_minus_inf", ray(0, 0, 0, 0, 0, -1, -kInf, kInf), false, false},
