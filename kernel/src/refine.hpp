@@ -69,10 +69,20 @@ inline void refine_nearest(const detail::SceneView& s, const RayPacket<Lane>& r,
   if constexpr (Method::kRefinesInDouble) {
     const MaskOf<Lane> hit_mask = is_hit(hit);
     if (!any(hit_mask)) return;
-    // Coherent packets mostly hit one sphere: a broadcast then replaces six gathers.
+    // Coherent packets mostly hit one sphere: a broadcast then replaces the
+    // gathers. Only the centre and radius are read (r² is the same float
+    // product commit() stores; 1/r is not needed).
     const int32_t uniform_id = common_hit_id(hit, hit_mask);
-    const SphereLanes<Lane> sphere = uniform_id >= 0 ? broadcast_sphere<Lane>(s, std::size_t(uniform_id))
-                                                     : gather_sphere(s, select(hit_mask, hit.id, Lane(id_bits(0))));
+    SphereLanes<Lane> sphere;
+    if (uniform_id >= 0) {
+      sphere = broadcast_sphere<Lane>(s, std::size_t(uniform_id));
+    } else {
+      const Lane id = select(hit_mask, hit.id, Lane(id_bits(0)));
+      sphere.center = {gather(s.cx, id), gather(s.cy, id), gather(s.cz, id)};
+      sphere.radius = gather(s.radius, id);
+      sphere.radius2 = sphere.radius * sphere.radius;
+      sphere.inv_radius = Lane(0.f);  // not read by the refinement
+    }
     const MaskOf<Lane> refine = needs_refinement(r, sphere, hit.t, hit_mask);
     if (any(refine)) refine_lanes(r, sphere, refine, hit.t);
   }

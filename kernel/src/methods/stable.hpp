@@ -46,7 +46,7 @@ struct StableMethod {
   /// (intersect_nearest_shared_origin). No fused operations, so every path
   /// agrees bit for bit.
   template <class Lane>
-  RAYPACK_HOT_INLINE static MaskOf<Lane> intersect_exact(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
+  static MaskOf<Lane> intersect_exact(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
                                       const Lane& tmax, Lane& t) {
     const Vec3<Lane> f = r.org - s.center;
     const Lane b = dot(f, r.dir);
