@@ -15,14 +15,15 @@ namespace raypack::RAYPACK_ISA {
 struct StableMethod {
   /// The shared-origin sphere skip (intersect.hpp) is conservative for this method.
   static constexpr bool kSharedOriginFilter = true;
-  /// trace_nearest refines the t of ill-conditioned hits in double (refine.hpp).
+  /// Ray streams refine the t of its ill-conditioned hits in double
+  /// (refine.hpp, after the nearest hit in stream_kernels.hpp).
   static constexpr bool kRefinesInDouble = true;
 
   /// Lanes whose ray hits the sphere at some t in [r.tmin, tmax); t gets that
   /// nearest such root (the far root when the near one lies before tmin).
   template <class Lane>
   RAYPACK_HOT_INLINE static MaskOf<Lane> intersect(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
-                                const Lane& tmax, Lane& t) {
+                                                    const Lane& tmax, Lane& t) {
     // f from centre to origin; b = f·d is the (negated) distance to the foot point.
     const Vec3<Lane> f = r.org - s.center;
     {
