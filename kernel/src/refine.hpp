@@ -56,35 +56,22 @@ __attribute__((noinline)) void refine_lanes(const RayPacket<Lane>& r, const Sphe
     if (todo[l] == 0.f) continue;
     const RayPacket<float> rl = {{v[0][l], v[1][l], v[2][l]}, {v[3][l], v[4][l], v[5][l]}, v[6][l], v[7][l]};
     const float rad = v[11][l];
-    const SphereLanes<float> sl = {{v[8][l], v[9][l], v[10][l]}, rad, rad * rad, 1.f / rad};
+    const SphereLanes<float> sl = {{v[8][l], v[9][l], v[10][l]}, rad, rad * rad};
     float td = tv[l];
     if (PreciseMethod::intersect_exact(rl, sl, v[7][l], td)) tv[l] = td;
   }
   t = load<Lane>(tv);
 }
 
-/// The refinement for methods that ask for it (Method::kRefinesInDouble).
+/// The refinement for methods that ask for it (Method::kRefinesInDouble);
+/// `spheres` are the hit lanes' spheres (hit_spheres), which the caller also
+/// uses for the normals.
 template <class Method, class Lane>
-inline void refine_nearest(const detail::SceneView& s, const RayPacket<Lane>& r, HitPacket<Lane>& hit) {
+inline void refine_nearest(const RayPacket<Lane>& r, const SphereLanes<Lane>& spheres, const MaskOf<Lane>& hit_mask,
+                           HitPacket<Lane>& hit) {
   if constexpr (Method::kRefinesInDouble) {
-    const MaskOf<Lane> hit_mask = is_hit(hit);
-    if (!any(hit_mask)) return;
-    // Coherent packets mostly hit one sphere: a broadcast then replaces the
-    // gathers. Only the centre and radius are read (r² is the same float
-    // product commit() stores; 1/r is not needed).
-    const int32_t uniform_id = common_hit_id(hit, hit_mask);
-    SphereLanes<Lane> sphere;
-    if (uniform_id >= 0) {
-      sphere = broadcast_sphere<Lane>(s, std::size_t(uniform_id));
-    } else {
-      const Lane id = select(hit_mask, hit.id, Lane(id_bits(0)));
-      sphere.center = {gather(s.cx, id), gather(s.cy, id), gather(s.cz, id)};
-      sphere.radius = gather(s.radius, id);
-      sphere.radius2 = sphere.radius * sphere.radius;
-      sphere.inv_radius = Lane(0.f);  // not read by the refinement
-    }
-    const MaskOf<Lane> refine = needs_refinement(r, sphere, hit.t, hit_mask);
-    if (any(refine)) refine_lanes(r, sphere, refine, hit.t);
+    const MaskOf<Lane> refine = needs_refinement(r, spheres, hit.t, hit_mask);
+    if (any(refine)) refine_lanes(r, spheres, refine, hit.t);
   }
 }
 

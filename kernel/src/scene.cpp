@@ -1,5 +1,5 @@
 // Scene building and validation: what callers add, checked, and laid out as
-// padded SoA arrays with r², 1/r and light radiance precomputed.
+// padded SoA arrays with r² and light radiance precomputed.
 #include "scene.hpp"
 
 #include <algorithm>
@@ -29,7 +29,7 @@ template struct AlignedAllocator<float>;
 SceneView view_of(const SceneData& d, Accel accel) {
   const Bvh* bvh = d.bvh && uses_bvh(accel, d.sphere_count) ? d.bvh.get() : nullptr;
   return SceneView{d.sphere_count, d.padded_count, d.cx.data(), d.cy.data(), d.cz.data(),
-                   d.radius.data(), d.radius2.data(), d.inv_radius.data(), d.albedo_r.data(),
+                   d.radius.data(), d.radius2.data(), d.albedo_r.data(),
                    d.albedo_g.data(), d.albedo_b.data(), d.light_count, d.light_x.data(),
                    d.light_y.data(), d.light_z.data(), d.radiance_r.data(), d.radiance_g.data(),
                    d.radiance_b.data(), {d.background[0], d.background[1], d.background[2]}, bvh};
@@ -78,7 +78,7 @@ Status Scene::add_spheres(std::size_t count, const float* cx, const float* cy, c
     for (int k = 0; k < 3; ++k)
       if (!std::isfinite(arrays[k][i]))
         return invalid(where + names[k] + " is " + describe(arrays[k][i]) + " (must be finite)");
-    // r² and 1/r must be normal floats, or the kernels' r² underflows to 0 or overflows.
+    // r² must be a normal float, or the kernels' r² underflows to 0 or overflows.
     if (!(radius[i] >= kMinRadius && radius[i] <= kMaxRadius))
       return invalid(where + "radius is " + describe(radius[i]) + " (must be in [1e-18, 1e18])");
     for (int k = 0; k < 3; ++k)
@@ -148,7 +148,7 @@ Status Scene::commit(unsigned build_threads) {
   const std::size_t n = d.spheres.size();
   const std::size_t padded = (n + detail::kSpherePadding - 1) / detail::kSpherePadding * detail::kSpherePadding;
   try {
-    for (detail::FloatArray* a : {&d.cx, &d.cy, &d.cz, &d.radius, &d.radius2, &d.inv_radius,
+    for (detail::FloatArray* a : {&d.cx, &d.cy, &d.cz, &d.radius, &d.radius2,
                                   &d.albedo_r, &d.albedo_g, &d.albedo_b})
       a->assign(padded == 0 ? detail::kSpherePadding : padded, 0.f);
     for (detail::FloatArray* a : {&d.light_x, &d.light_y, &d.light_z, &d.radiance_r,
@@ -164,7 +164,6 @@ Status Scene::commit(unsigned build_threads) {
     d.cz[i] = s.center[2];
     d.radius[i] = s.radius;
     d.radius2[i] = s.radius * s.radius;
-    d.inv_radius[i] = 1.f / s.radius;
     d.albedo_r[i] = s.albedo[0];
     d.albedo_g[i] = s.albedo[1];
     d.albedo_b[i] = s.albedo[2];
@@ -187,7 +186,7 @@ Status Scene::commit(unsigned build_threads) {
   }
   try {
     if (n > 0) d.bvh = detail::build_bvh(n, d.cx.data(), d.cy.data(), d.cz.data(), d.radius.data(),
-                                         d.radius2.data(), d.inv_radius.data(), build_threads);
+                                         d.radius2.data(), build_threads);
   } catch (const std::bad_alloc&) {
     return {StatusCode::OutOfMemory, "commit: out of memory building the BVH over " + std::to_string(n) + " spheres"};
   }

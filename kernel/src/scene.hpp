@@ -40,10 +40,10 @@ struct SceneData {
   float background[3] = {0.f, 0.f, 0.f};
   bool committed = false;
 
-  // Built by commit(). Spheres: centre, radius, r², 1/r, albedo.
+  // Built by commit(). Spheres: centre, radius, r², albedo.
   std::size_t sphere_count = 0;   ///< real spheres
   std::size_t padded_count = 0;   ///< multiple of kSpherePadding
-  FloatArray cx, cy, cz, radius, radius2, inv_radius, albedo_r, albedo_g, albedo_b;
+  FloatArray cx, cy, cz, radius, radius2, albedo_r, albedo_g, albedo_b;
   // Lights: L = -normalize(direction), and radiance = intensity * colour / pi.
   std::size_t light_count = 0;
   FloatArray light_x, light_y, light_z, radiance_r, radiance_g, radiance_b;
@@ -55,7 +55,7 @@ struct SceneData {
 struct SceneView {
   std::size_t sphere_count;
   std::size_t padded_count;
-  const float *cx, *cy, *cz, *radius, *radius2, *inv_radius;
+  const float *cx, *cy, *cz, *radius, *radius2;
   const float *albedo_r, *albedo_g, *albedo_b;
   std::size_t light_count;
   const float *light_x, *light_y, *light_z;

@@ -51,12 +51,10 @@ inline Vec3<Lane> shade(const detail::SceneView& s, const detail::RenderSettings
   const MaskOf<Lane> hit_mask = is_hit(hit);
   if (!any(hit_mask)) return background;
 
-  // Surface data of the sphere each lane hit. Coherent packets mostly hit one
-  // sphere: then a broadcast replaces nine gathers (same values either way).
-  const int32_t uniform_id = common_hit_id(hit, hit_mask);
-  const Lane id = uniform_id >= 0 ? Lane(id_bits(uniform_id)) : select(hit_mask, hit.id, Lane(id_bits(0)));
-  const SphereLanes<Lane> sphere =
-      uniform_id >= 0 ? broadcast_sphere<Lane>(s, std::size_t(uniform_id)) : gather_sphere(s, id);
+  // Surface data of the sphere each lane hit (broadcast when there is one).
+  const HitSpheres<Lane> hits = hit_spheres(s, hit, hit_mask);
+  const int32_t uniform_id = hits.uniform_id;
+  const SphereLanes<Lane>& sphere = hits.sphere;
   const Vec3<Lane> n = Method::normal(ray, sphere, hit.t);
 
   Vec3<Lane> rgb;
@@ -65,6 +63,7 @@ inline Vec3<Lane> shade(const detail::SceneView& s, const detail::RenderSettings
     const Lane value = select(facing > Lane(0.f), facing, Lane(0.f));
     rgb = {value, value, value};
   } else {
+    const Lane id = select(hit_mask, hit.id, Lane(id_bits(0)));
     const Vec3<Lane> albedo =
         uniform_id >= 0 ? Vec3<Lane>{Lane(s.albedo_r[uniform_id]), Lane(s.albedo_g[uniform_id]), Lane(s.albedo_b[uniform_id])}
                         : Vec3<Lane>{gather(s.albedo_r, id), gather(s.albedo_g, id), gather(s.albedo_b, id)};

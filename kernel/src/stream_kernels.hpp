@@ -136,18 +136,18 @@ inline void intersect_stream(const detail::SceneView& scene, const detail::Share
     } else {
       trace_nearest<Method>(scene, ray, hit);
     }
-    refine_nearest<Method>(scene, ray, hit);
     const MaskOf<Lane> hit_mask = is_hit(hit);
+    const bool wants_spheres = any(hit_mask) && (Method::kRefinesInDouble || hits.ng_x != nullptr);
+    // The hit lanes' spheres, read once for the refinement and the normals.
+    const HitSpheres<Lane> hit_data = wants_spheres ? hit_spheres(scene, hit, hit_mask) : HitSpheres<Lane>{};
+    if (wants_spheres) refine_nearest<Method>(ray, hit_data.sphere, hit_mask, hit);
     store_stream(select(hit_mask, caller_t(hit.t, packet), inf), hits.t, i, n);
     alignas(64) float ids[W];
     store(hit.id, ids);
     for (std::size_t k = 0; k < n; ++k) hits.sphere[i + k] = bits_id(ids[k]);
     if (hits.ng_x != nullptr) {
       Vec3<Lane> ng = {Lane(0.f), Lane(0.f), Lane(0.f)};
-      if (any(hit_mask)) {
-        const Lane id = select(hit_mask, hit.id, Lane(id_bits(0)));
-        ng = select(hit_mask, Method::normal(ray, gather_sphere(scene, id), hit.t), ng);
-      }
+      if (any(hit_mask)) ng = select(hit_mask, Method::normal(ray, hit_data.sphere, hit.t), ng);
       store_stream(ng.x, hits.ng_x, i, n);
       store_stream(ng.y, hits.ng_y, i, n);
       store_stream(ng.z, hits.ng_z, i, n);

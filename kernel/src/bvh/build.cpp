@@ -159,7 +159,7 @@ class Builder {
   static bool fills_slot(const Child& c) { return c.range.size() > 1 && (!c.leaf || c.range.size() > kSlotLeaf); }
   uint32_t emit_leaf(const Range& r) {
     const uint32_t first = uint32_t(bvh_.spheres.size());
-    for (uint32_t i = r.begin; i < r.end; ++i) bvh_.spheres.push_back(BvhSphere{0, 0, 0, 0, 0, 0, int32_t(prims_[i].id), 0});
+    for (uint32_t i = r.begin; i < r.end; ++i) bvh_.spheres.push_back(BvhSphere{0, 0, 0, 0, 0, int32_t(prims_[i].id), {0.f, 0.f}});
     return BvhRef::leaf(first, r.size());
   }
 
@@ -415,8 +415,7 @@ float up(float v) { return step(v, true); }
 }  // namespace
 
 std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* cy, const float* cz,
-                               const float* radius, const float* radius2, const float* inv_radius,
-                               unsigned threads) {
+                               const float* radius, const float* radius2, unsigned threads) {
   auto bvh = std::make_unique<Bvh>();
   if (count == 0 || count > BvhRef::kFirstMask) return count == 0 ? std::move(bvh) : nullptr;
   std::vector<Prim> prims(count);
@@ -435,7 +434,7 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
   builder.build_root(all, threads);
   for (BvhSphere& s : bvh->spheres) {
     const std::size_t i = std::size_t(s.id);
-    s = BvhSphere{cx[i], cy[i], cz[i], radius[i], radius2[i], inv_radius[i], s.id, 0.f};
+    s = BvhSphere{cx[i], cy[i], cz[i], radius[i], radius2[i], s.id, {0.f, 0.f}};
   }
   bvh->nodes.shrink_to_fit();
   return bvh;

@@ -51,9 +51,9 @@ struct alignas(64) BvhNode {
 /// A sphere in leaf order: the same floats as the scene's SoA arrays (so a
 /// method computes bit-identical results) plus its scene index, in one line.
 struct BvhSphere {
-  float cx, cy, cz, radius, radius2, inv_radius;
+  float cx, cy, cz, radius, radius2;
   int32_t id;
-  float unused;
+  float unused[2];  ///< pads a sphere to 32 bytes, two to a cache line
 };
 
 struct Bvh {
@@ -72,7 +72,7 @@ struct Bvh {
 /// thread count. Throws std::bad_alloc when memory runs out.
 std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* cy,
                                const float* cz, const float* radius, const float* radius2,
-                               const float* inv_radius, unsigned threads);
+                               unsigned threads);
 
 /// Scenes with more spheres than this render faster through the BVH.
 /// Measured (random-N, 1024x768, Lambert + shadows, one thread, CPU time):

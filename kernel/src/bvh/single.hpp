@@ -45,7 +45,7 @@ inline uint32_t single_children(const SingleRay& s, const detail::BvhNode& node,
 }
 
 inline SphereLanes<float> leaf_sphere(const detail::BvhSphere& s) {
-  return {{s.cx, s.cy, s.cz}, s.radius, s.radius2, s.inv_radius};
+  return {{s.cx, s.cy, s.cz}, s.radius, s.radius2};
 }
 
 /// Nearest hit of one ray; t and id as in HitPacket<float>, same tie rule.

@@ -72,7 +72,7 @@ inline bool lanes_enter(const BoxFrame<Lane>& f, const detail::BvhNode& node, st
 /// (methods/sphere_lanes.hpp) reads from the scene, from the leaf's copy.
 template <class Lane>
 inline SphereLanes<Lane> broadcast_leaf_sphere(const detail::BvhSphere& s) {
-  return {{Lane(s.cx), Lane(s.cy), Lane(s.cz)}, Lane(s.radius), Lane(s.radius2), Lane(s.inv_radius)};
+  return {{Lane(s.cx), Lane(s.cy), Lane(s.cz)}, Lane(s.radius), Lane(s.radius2)};
 }
 
 /// Origins spread less than this fraction of the scene make a tight beam;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "../lanes.hpp"
+#include "../packet.hpp"
 #include "../scene.hpp"
 
 namespace raypack::RAYPACK_ISA {
@@ -10,13 +11,12 @@ namespace raypack::RAYPACK_ISA {
 template <class Lane>
 struct SphereLanes {
   Vec3<Lane> center;
-  Lane radius, radius2, inv_radius;
+  Lane radius, radius2;
 };
 
 template <class Lane>
 inline SphereLanes<Lane> broadcast_sphere(const detail::SceneView& s, std::size_t i) {
-  return {{Lane(s.cx[i]), Lane(s.cy[i]), Lane(s.cz[i])}, Lane(s.radius[i]), Lane(s.radius2[i]),
-          Lane(s.inv_radius[i])};
+  return {{Lane(s.cx[i]), Lane(s.cy[i]), Lane(s.cz[i])}, Lane(s.radius[i]), Lane(s.radius2[i])};
 }
 
 /// Per-lane load of array[id]; `id` holds int32 bits and must be a valid index in every lane.
@@ -32,8 +32,25 @@ inline Lane gather(const float* array, const Lane& id) {
 
 template <class Lane>
 inline SphereLanes<Lane> gather_sphere(const detail::SceneView& s, const Lane& id) {
-  return {{gather(s.cx, id), gather(s.cy, id), gather(s.cz, id)}, gather(s.radius, id),
-          gather(s.radius2, id), gather(s.inv_radius, id)};
+  return {{gather(s.cx, id), gather(s.cy, id), gather(s.cz, id)}, gather(s.radius, id), gather(s.radius2, id)};
+}
+
+/// The sphere each hit lane of a packet hit (lanes that missed read sphere 0
+/// or the common one), and that sphere's index if every hit lane hit the same
+/// one (else -1). Coherent packets mostly do: a broadcast then replaces the
+/// gathers, with the same floats.
+template <class Lane>
+struct HitSpheres {
+  int32_t uniform_id;
+  SphereLanes<Lane> sphere;
+};
+
+template <class Lane>
+inline HitSpheres<Lane> hit_spheres(const detail::SceneView& s, const HitPacket<Lane>& hit,
+                                    const MaskOf<Lane>& hit_mask) {
+  const int32_t uniform_id = common_hit_id(hit, hit_mask);
+  if (uniform_id >= 0) return {uniform_id, broadcast_sphere<Lane>(s, std::size_t(uniform_id))};
+  return {-1, gather_sphere(s, select(hit_mask, hit.id, Lane(id_bits(0))))};
 }
 
 }  // namespace raypack::RAYPACK_ISA
