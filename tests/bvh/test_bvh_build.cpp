@@ -26,11 +26,12 @@ Scene committed(const tools::SceneDesc& desc, unsigned threads) {
 
 void expect_same_tree(const detail::Bvh& a, const detail::Bvh& b, const std::string& what) {
   ASSERT_EQ(a.nodes.size(), b.nodes.size()) << what;
-  ASSERT_EQ(a.spheres.size(), b.spheres.size()) << what;
+  ASSERT_EQ(a.spheres.count, b.spheres.count) << what;
   EXPECT_EQ(a.depth, b.depth) << what;
   EXPECT_EQ(std::memcmp(a.nodes.data(), b.nodes.data(), a.nodes.size() * sizeof(detail::BvhNode)), 0) << what;
-  EXPECT_EQ(std::memcmp(a.spheres.data(), b.spheres.data(), a.spheres.size() * sizeof(detail::BvhSphere)), 0)
-      << what;
+  EXPECT_EQ(a.spheres.id, b.spheres.id) << what;
+  EXPECT_EQ(a.spheres.cx, b.spheres.cx) << what;
+  EXPECT_EQ(a.spheres.radius2, b.spheres.radius2) << what;
   EXPECT_EQ(std::memcmp(a.root_lo, b.root_lo, sizeof a.root_lo), 0) << what;
   EXPECT_EQ(std::memcmp(a.root_hi, b.root_hi, sizeof a.root_hi), 0) << what;
 }
@@ -57,10 +58,15 @@ TEST(BvhBuild, EverySphereOnceInTheLeaves) {
   const Scene scene = committed(desc, 0);
   const detail::Bvh& bvh = *scene.data().bvh;
   std::vector<int> seen(desc.spheres.size(), 0);
-  for (const detail::BvhSphere& s : bvh.spheres) {
-    ASSERT_GE(s.id, 0);
-    ASSERT_LT(std::size_t(s.id), seen.size());
-    ++seen[std::size_t(s.id)];
+  ASSERT_EQ(bvh.spheres.count, desc.spheres.size());
+  for (std::size_t j = 0; j < bvh.spheres.count; ++j) {
+    const int32_t id = bvh.spheres.id[j];
+    ASSERT_GE(id, 0);
+    ASSERT_LT(std::size_t(id), seen.size());
+    ++seen[std::size_t(id)];
+    // The leaf rows hold that sphere's floats.
+    EXPECT_EQ(bvh.spheres.cx[j], desc.spheres[std::size_t(id)].center[0]);
+    EXPECT_EQ(bvh.spheres.radius[j], desc.spheres[std::size_t(id)].radius);
   }
   for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], 1) << "sphere " << i;
   // Every leaf reference points inside the sphere array, every node reference inside the node array.
@@ -68,7 +74,7 @@ TEST(BvhBuild, EverySphereOnceInTheLeaves) {
     for (uint32_t c = 0; c < node.count; ++c) {
       const uint32_t ref = node.child[c];
       if (detail::BvhRef::is_leaf(ref)) {
-        EXPECT_LE(detail::BvhRef::first(ref) + detail::BvhRef::count(ref), bvh.spheres.size());
+        EXPECT_LE(detail::BvhRef::first(ref) + detail::BvhRef::count(ref), bvh.spheres.count);
       } else {
         EXPECT_GT(ref, 0u);
         EXPECT_LT(ref, bvh.nodes.size());

@@ -158,8 +158,8 @@ class Builder {
   }
   static bool fills_slot(const Child& c) { return c.range.size() > 1 && (!c.leaf || c.range.size() > kSlotLeaf); }
   uint32_t emit_leaf(const Range& r) {
-    const uint32_t first = uint32_t(bvh_.spheres.size());
-    for (uint32_t i = r.begin; i < r.end; ++i) bvh_.spheres.push_back(BvhSphere{0, 0, 0, 0, 0, int32_t(prims_[i].id), {0.f, 0.f}});
+    const uint32_t first = uint32_t(bvh_.spheres.id.size());
+    for (uint32_t i = r.begin; i < r.end; ++i) bvh_.spheres.id.push_back(int32_t(prims_[i].id));
     return BvhRef::leaf(first, r.size());
   }
 
@@ -319,7 +319,7 @@ uint32_t Builder::build_node(const Child& first, std::size_t depth) {
 
 uint32_t Builder::splice(const Bvh& sub) {
   const uint32_t node_base = uint32_t(bvh_.nodes.size());
-  const uint32_t sphere_base = uint32_t(bvh_.spheres.size());
+  const uint32_t sphere_base = uint32_t(bvh_.spheres.id.size());
   for (BvhNode node : sub.nodes) {
     for (std::size_t c = 0; c < kBvhWidth; ++c) {
       const uint32_t ref = node.child[c];
@@ -328,7 +328,7 @@ uint32_t Builder::splice(const Bvh& sub) {
     }
     bvh_.nodes.push_back(node);
   }
-  bvh_.spheres.insert(bvh_.spheres.end(), sub.spheres.begin(), sub.spheres.end());
+  bvh_.spheres.id.insert(bvh_.spheres.id.end(), sub.spheres.id.begin(), sub.spheres.id.end());
   bvh_.depth = std::max(bvh_.depth, sub.depth);
   return node_base;
 }
@@ -358,7 +358,7 @@ void Builder::build_root(const Range& range, unsigned threads) {
         const std::size_t c = jobs[j];
         // Measured: about n / 16 nodes (full nodes, leaves of 2 to 4 spheres).
         subtrees[c].nodes.reserve(children[c].range.size() / 12 + 8);
-        subtrees[c].spheres.reserve(children[c].range.size());
+        subtrees[c].spheres.id.reserve(children[c].range.size());
         Builder sub(prims_, subtrees[c], spheres_);
         sub.build_node(children[c], 1);
       } catch (...) {
@@ -381,11 +381,11 @@ void Builder::build_root(const Range& range, unsigned threads) {
   if (failure) std::rethrow_exception(failure);
   // Splice in child order: leaves and subtrees land where the serial
   // depth-first build puts them.
-  std::size_t nodes = bvh_.nodes.size(), spheres = bvh_.spheres.size();
+  std::size_t nodes = bvh_.nodes.size(), spheres = bvh_.spheres.id.size();
   for (std::size_t c = 0; c < count; ++c)
-    nodes += subtrees[c].nodes.size(), spheres += is_inner(children[c]) ? subtrees[c].spheres.size() : children[c].range.size();
+    nodes += subtrees[c].nodes.size(), spheres += is_inner(children[c]) ? subtrees[c].spheres.id.size() : children[c].range.size();
   bvh_.nodes.reserve(nodes);
-  bvh_.spheres.reserve(spheres);
+  bvh_.spheres.id.reserve(spheres + BvhLeafSpheres::kPad);
   uint32_t refs[kBvhWidth] = {};
   for (std::size_t c = 0; c < count; ++c) {
     if (is_inner(children[c])) {
@@ -432,9 +432,20 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
   for (int k = 0; k < 3; ++k) bvh->root_lo[k] = all.box.lo[k], bvh->root_hi[k] = all.box.hi[k];
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   builder.build_root(all, threads);
-  for (BvhSphere& s : bvh->spheres) {
-    const std::size_t i = std::size_t(s.id);
-    s = BvhSphere{cx[i], cy[i], cz[i], radius[i], radius2[i], s.id, {0.f, 0.f}};
+  // The leaf rows: each sphere's floats by its scene index, then the padding
+  // (copies of the last sphere, never read as hits: lanes past a leaf's count
+  // are masked).
+  BvhLeafSpheres& leaves = bvh->spheres;
+  leaves.count = leaves.id.size();
+  const std::size_t padded = leaves.count + BvhLeafSpheres::kPad;
+  leaves.id.reserve(padded);
+  leaves.id.resize(padded, leaves.id.back());
+  const float* source[5] = {cx, cy, cz, radius, radius2};
+  std::vector<float>* rows[5] = {&leaves.cx, &leaves.cy, &leaves.cz, &leaves.radius, &leaves.radius2};
+  for (int k = 0; k < 5; ++k) {
+    rows[k]->resize(padded);
+    float* out = rows[k]->data();
+    for (std::size_t j = 0; j < padded; ++j) out[j] = source[k][std::size_t(leaves.id[j])];
   }
   bvh->nodes.shrink_to_fit();
   return bvh;

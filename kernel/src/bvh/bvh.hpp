@@ -1,5 +1,5 @@
 // The wide BVH over spheres as plain data: 8-child nodes with SoA child boxes,
-// leaves as runs of spheres copied in tree order, and the brute/BVH choice.
+// leaves as runs of SoA sphere rows in tree order, and the brute/BVH choice.
 //
 // Baseline code (no xsimd, no ISA flags): built by build.cpp at commit, read by
 // the ISA traversal in traverse.hpp.
@@ -48,23 +48,31 @@ struct alignas(64) BvhNode {
   uint32_t count;  ///< children in use, 1..8
 };
 
-/// A sphere in leaf order: the same floats as the scene's SoA arrays (so a
-/// method computes bit-identical results) plus its scene index, in one line.
-struct BvhSphere {
-  float cx, cy, cz, radius, radius2;
-  int32_t id;
-  float unused[2];  ///< pads a sphere to 32 bytes, two to a cache line
+/// The spheres of the leaves in tree order, as SoA rows: the same floats as
+/// the scene's arrays (so a method computes bit-identical results) and each
+/// sphere's scene index. A leaf is a run [first, first + count) of every row;
+/// each row has kPad spare entries after the last sphere, so a leaf reads as
+/// one full-width load from its first sphere (lanes past count are unused).
+struct BvhLeafSpheres {
+  static constexpr std::size_t kPad = 16;
+  std::vector<float> cx, cy, cz, radius, radius2;
+  std::vector<int32_t> id;  ///< the builder appends here; the rows follow at the end
+  std::size_t count = 0;    ///< spheres, without the padding
+
+  std::size_t bytes() const {
+    return (cx.capacity() + cy.capacity() + cz.capacity() + radius.capacity() + radius2.capacity()) *
+               sizeof(float) +
+           id.capacity() * sizeof(int32_t);
+  }
 };
 
 struct Bvh {
   std::vector<BvhNode> nodes;  ///< nodes[0] is the root (if any sphere)
-  std::vector<BvhSphere> spheres;
+  BvhLeafSpheres spheres;
   float root_lo[3] = {0.f, 0.f, 0.f}, root_hi[3] = {0.f, 0.f, 0.f};
   std::size_t depth = 0;  ///< node levels, root = 1
 
-  std::size_t bytes() const {
-    return nodes.capacity() * sizeof(BvhNode) + spheres.capacity() * sizeof(BvhSphere);
-  }
+  std::size_t bytes() const { return nodes.capacity() * sizeof(BvhNode) + spheres.bytes(); }
 };
 
 /// Builds the tree over spheres [0, count) of SoA arrays (binned SAH) on up

@@ -1,9 +1,11 @@
-// Single-ray traversal of the sphere BVH: one ray against the 8 child boxes
-// of a node in 8 lanes (as Embree's BVH8 does), leaves tested one sphere at a
-// time with the method's scalar form. Used for packets that are not a tight
-// beam (shadow rays from scattered hit points, caller streams).
+// Single-ray traversal of the sphere BVH, as Embree's BVH8 does it: one ray
+// against the 8 child boxes of a node in 8 lanes, and against the spheres of
+// a leaf in 8 lanes (one load per SoA row). Used for packets that are not a
+// tight beam (shadow rays from scattered hit points, caller streams) and for
+// the lanes a beam leaves alone in a subtree (traverse.hpp).
 #pragma once
 
+#include <cstddef>
 #include <limits>
 
 #include "../packet.hpp"
@@ -12,31 +14,53 @@
 
 namespace raypack::RAYPACK_ISA {
 
-/// One ray with what its box tests need; entry/exit planes picked by sign.
+/// One ray with what its box tests need.
 struct SingleRay {
   RayPacket<float> ray;
   float inv[3], widen[3];
   bool negative[3];
 };
 
+/// The ray in every lane of C, and the node rows of its entry and exit planes.
+template <class C>
+struct WideRay {
+  RayPacket<C> ray;
+  C org[3], inv[3], widen[3];
+  std::size_t entry[3], exit[3];  ///< float offsets of the plane rows in a BvhNode
+
+  explicit WideRay(const SingleRay& s)
+      : ray{{C(s.ray.org.x), C(s.ray.org.y), C(s.ray.org.z)},
+            {C(s.ray.dir.x), C(s.ray.dir.y), C(s.ray.dir.z)},
+            C(s.ray.tmin),
+            C(s.ray.tmax)} {
+    const float o[3] = {s.ray.org.x, s.ray.org.y, s.ray.org.z};
+    for (int k = 0; k < 3; ++k) {
+      org[k] = C(o[k]), inv[k] = C(s.inv[k]), widen[k] = C(s.widen[k]);
+      // Rows of BvhNode: lo_x, hi_x, lo_y, hi_y, lo_z, hi_z, kBvhWidth floats each.
+      const std::size_t lo = std::size_t(2 * k) * detail::kBvhWidth, hi = lo + detail::kBvhWidth;
+      entry[k] = s.negative[k] ? hi : lo;
+      exit[k] = s.negative[k] ? lo : hi;
+    }
+  }
+};
+static_assert(offsetof(detail::BvhNode, hi_z) == 5 * detail::kBvhWidth * sizeof(float),
+              "WideRay reads the six plane rows of a node as one array");
+
 /// Children of `node` the ray enters within [tmin, tlimit], with entry t.
 template <class C>
-inline uint32_t single_children(const SingleRay& s, const detail::BvhNode& node, float tlimit,
+inline uint32_t single_children(const WideRay<C>& w, const detail::BvhNode& node, float tlimit,
                                 float near[detail::kBvhWidth]) {
   constexpr std::size_t CW = kWidth<C>;
   using xsimd::max;
   using xsimd::min;
-  const float* lo[3] = {node.lo_x, node.lo_y, node.lo_z};
-  const float* hi[3] = {node.hi_x, node.hi_y, node.hi_z};
-  const float org[3] = {s.ray.org.x, s.ray.org.y, s.ray.org.z};
+  const float* rows = node.lo_x;
   uint32_t bits = 0;
-  for (std::size_t c = 0; c < node.count; c += CW) {
-    C tnear(s.ray.tmin), tfar(tlimit);
+  for (std::size_t c = 0; c < detail::kBvhWidth; c += CW) {
+    if (c >= node.count) break;
+    C tnear = w.ray.tmin, tfar(tlimit);
     for (int k = 0; k < 3; ++k) {
-      const float* entry = s.negative[k] ? hi[k] : lo[k];
-      const float* exit = s.negative[k] ? lo[k] : hi[k];
-      tnear = max(tnear, (load<C>(entry + c) - C(org[k])) * C(s.inv[k]) - C(s.widen[k]));
-      tfar = min(tfar, (load<C>(exit + c) - C(org[k])) * C(s.inv[k]) + C(s.widen[k]));
+      tnear = max(tnear, (load<C>(rows + w.entry[k] + c) - w.org[k]) * w.inv[k] - w.widen[k]);
+      tfar = min(tfar, (load<C>(rows + w.exit[k] + c) - w.org[k]) * w.inv[k] + w.widen[k]);
     }
     store(tnear, near + c);
     bits |= mask_bits(tnear <= tfar) << c;
@@ -44,36 +68,89 @@ inline uint32_t single_children(const SingleRay& s, const detail::BvhNode& node,
   return bits & ((1u << node.count) - 1u);
 }
 
-inline SphereLanes<float> leaf_sphere(const detail::BvhSphere& s) {
-  return {{s.cx, s.cy, s.cz}, s.radius, s.radius2};
+/// Spheres [first, first + CW) of the leaf rows, one per lane.
+template <class C>
+inline SphereLanes<C> leaf_lanes(const detail::BvhLeafSpheres& l, std::size_t first) {
+  return {{load<C>(l.cx.data() + first), load<C>(l.cy.data() + first), load<C>(l.cz.data() + first)},
+          load<C>(l.radius.data() + first),
+          load<C>(l.radius2.data() + first)};
 }
 
-/// Nearest hit of one ray; t and id as in HitPacket<float>, same tie rule.
+/// Lanes [0, n) of C.
+template <class C>
+inline MaskOf<C> first_lanes(std::size_t n) {
+  if constexpr (kWidth<C> == 1) {
+    return n > 0;
+  } else {
+    alignas(64) static constexpr float kIndex[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+    static_assert(kWidth<C> <= 16, "lane index table");
+    return load<C>(kIndex) < C(float(n));
+  }
+}
+
+/// Nearest hit of one ray among the spheres of one leaf; best_t and best_id
+/// as in HitPacket<float>, and the same tie rule (equal t: lower index).
+/// A sphere's t does not depend on the t bound it is tested with, so testing
+/// a leaf's spheres at once against the bound at entry and keeping the
+/// nearest, lowest index, gives what testing them one by one gives.
 template <class Method, class C>
-inline void single_nearest(const detail::Bvh& bvh, const SingleRay& s, float& best_t, int32_t& best_id) {
+inline void single_leaf_nearest(const detail::BvhLeafSpheres& l, uint32_t first, uint32_t count,
+                                const RayPacket<C>& ray, float& best_t, int32_t& best_id) {
+  constexpr std::size_t CW = kWidth<C>;
+  for (std::size_t c = 0; c < count; c += CW) {
+    C t = ray.tmax;
+    MaskOf<C> m = Method::intersect(ray, leaf_lanes<C>(l, first + c), C(next_up(best_t)), t);
+    m = m && first_lanes<C>(count - c);
+    if (!any(m)) continue;
+    alignas(64) float ts[CW];
+    store(t, ts);
+    for (uint32_t bits = mask_bits(m); bits != 0; bits &= bits - 1) {
+      const unsigned k = unsigned(__builtin_ctz(bits));
+      const int32_t id = l.id[first + c + k];
+      if (ts[k] < best_t || (ts[k] == best_t && best_id >= 0 && id < best_id)) best_t = ts[k], best_id = id;
+    }
+  }
+}
+
+/// Whether some sphere of one leaf other than `skip` lies in [tmin, tmax).
+template <class Method, class C>
+inline bool single_leaf_occluded(const detail::BvhLeafSpheres& l, uint32_t first, uint32_t count,
+                                 const RayPacket<C>& ray, int32_t skip) {
+  constexpr std::size_t CW = kWidth<C>;
+  for (std::size_t c = 0; c < count; c += CW) {
+    C t = ray.tmax;
+    MaskOf<C> m = Method::intersect(ray, leaf_lanes<C>(l, first + c), ray.tmax, t);
+    m = m && first_lanes<C>(count - c);
+    if (!any(m)) continue;
+    for (uint32_t bits = mask_bits(m); bits != 0; bits &= bits - 1)
+      if (l.id[first + c + unsigned(__builtin_ctz(bits))] != skip) return true;
+  }
+  return false;
+}
+
+/// Nearest hit of one ray in the subtree `root` (0: the whole tree).
+template <class Method, class C>
+inline void single_nearest(const detail::Bvh& bvh, const SingleRay& s, float& best_t, int32_t& best_id,
+                           uint32_t root = 0) {
   struct Entry {
     uint32_t ref;
     float tnear;
   };
+  const WideRay<C> w(s);
   Entry stack[detail::kBvhMaxDepth * (detail::kBvhWidth - 1) + 1];
   std::size_t top = 0;
-  stack[top++] = {0, -std::numeric_limits<float>::infinity()};
+  stack[top++] = {root, -std::numeric_limits<float>::infinity()};
   while (top != 0) {
     const Entry e = stack[--top];
     if (e.tnear > best_t) continue;
     if (detail::BvhRef::is_leaf(e.ref)) {
-      const uint32_t first = detail::BvhRef::first(e.ref), end = first + detail::BvhRef::count(e.ref);
-      for (uint32_t i = first; i < end; ++i) {
-        const detail::BvhSphere& sp = bvh.spheres[i];
-        float t = s.ray.tmax;
-        if (!Method::intersect(s.ray, leaf_sphere(sp), next_up(best_t), t)) continue;
-        if (t < best_t || (t == best_t && best_id >= 0 && sp.id < best_id)) best_t = t, best_id = sp.id;
-      }
+      single_leaf_nearest<Method>(bvh.spheres, detail::BvhRef::first(e.ref), detail::BvhRef::count(e.ref),
+                                  w.ray, best_t, best_id);
       continue;
     }
     const detail::BvhNode& node = bvh.nodes[e.ref];
     float near[detail::kBvhWidth];
-    uint32_t bits = single_children<C>(s, node, best_t, near);
+    uint32_t bits = single_children<C>(w, node, best_t, near);
     Entry entered[detail::kBvhWidth];
     std::size_t n = 0;
     for (; bits != 0; bits &= bits - 1) {
@@ -89,23 +166,21 @@ inline void single_nearest(const detail::Bvh& bvh, const SingleRay& s, float& be
 /// Whether some sphere other than `skip` lies in [tmin, tmax) of one ray; stops at the first.
 template <class Method, class C>
 inline bool single_occluded(const detail::Bvh& bvh, const SingleRay& s, int32_t skip) {
+  const WideRay<C> w(s);
   uint32_t stack[detail::kBvhMaxDepth * (detail::kBvhWidth - 1) + 1];
   std::size_t top = 0;
   stack[top++] = 0;
   while (top != 0) {
     const uint32_t ref = stack[--top];
     if (detail::BvhRef::is_leaf(ref)) {
-      const uint32_t first = detail::BvhRef::first(ref), end = first + detail::BvhRef::count(ref);
-      for (uint32_t i = first; i < end; ++i) {
-        if (bvh.spheres[i].id == skip) continue;
-        float t = s.ray.tmax;
-        if (Method::intersect(s.ray, leaf_sphere(bvh.spheres[i]), s.ray.tmax, t)) return true;
-      }
+      if (single_leaf_occluded<Method>(bvh.spheres, detail::BvhRef::first(ref), detail::BvhRef::count(ref),
+                                       w.ray, skip))
+        return true;
       continue;
     }
     const detail::BvhNode& node = bvh.nodes[ref];
     float near[detail::kBvhWidth];
-    for (uint32_t bits = single_children<C>(s, node, s.ray.tmax, near); bits != 0; bits &= bits - 1)
+    for (uint32_t bits = single_children<C>(w, node, s.ray.tmax, near); bits != 0; bits &= bits - 1)
       stack[top++] = node.child[__builtin_ctz(bits)];
   }
   return false;

@@ -71,8 +71,8 @@ inline bool lanes_enter(const BoxFrame<Lane>& f, const detail::BvhNode& node, st
 /// A leaf sphere broadcast to every lane: the same floats broadcast_sphere
 /// (methods/sphere_lanes.hpp) reads from the scene, from the leaf's copy.
 template <class Lane>
-inline SphereLanes<Lane> broadcast_leaf_sphere(const detail::BvhSphere& s) {
-  return {{Lane(s.cx), Lane(s.cy), Lane(s.cz)}, Lane(s.radius), Lane(s.radius2)};
+inline SphereLanes<Lane> broadcast_leaf_sphere(const detail::BvhLeafSpheres& l, std::size_t i) {
+  return {{Lane(l.cx[i]), Lane(l.cy[i]), Lane(l.cz[i])}, Lane(l.radius[i]), Lane(l.radius2[i])};
 }
 
 /// Origins spread less than this fraction of the scene make a tight beam;
@@ -151,11 +151,10 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
       bool changed = false;
       Lane upto = next_up(hit.t);  // accepts t == hit.t, for the index tie rule
       for (uint32_t i = first; i < end; ++i) {
-        const detail::BvhSphere& s = bvh.spheres[i];
         Lane t = r.tmax;  // set by intersect where it returns a hit
-        MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(s), upto, t);
+        MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(bvh.spheres, i), upto, t);
         if (!any(m)) continue;
-        const Lane id(id_bits(s.id));
+        const Lane id(id_bits(bvh.spheres.id[i]));
         // id < hit.id compares int32 bits as floats: exact for indices (>= 0);
         // a miss (-1) is a NaN pattern and compares false, so only t < hit.t counts.
         m = m && ((t < hit.t) || (id < hit.id));
@@ -213,9 +212,9 @@ inline MaskOf<Lane> bvh_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& 
     if (detail::BvhRef::is_leaf(ref)) {
       const uint32_t first = detail::BvhRef::first(ref), end = first + detail::BvhRef::count(ref);
       for (uint32_t i = first; i < end; ++i) {
-        if (bvh.spheres[i].id == skip) continue;
+        if (bvh.spheres.id[i] == skip) continue;
         Lane t = r.tmax;  // set by intersect where it returns a hit
-        const MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(bvh.spheres[i]), tlimit, t);
+        const MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(bvh.spheres, i), tlimit, t);
         if (!any(m)) continue;
         blocked = blocked || m;
         if (all(blocked || inactive)) return blocked;
