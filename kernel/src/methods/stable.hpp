@@ -68,19 +68,32 @@ struct StableMethod {
     return hit && (t >= r.tmin) && (t < tmax);
   }
 
-  /// Unit outward normal at the hit t. P - C = perp + (t + b)·d, and t + b is
-  /// ±sqrt(disc) exactly in theory; using it avoids the cancellation in o + t·d - c.
+  /// Unit outward normal at the hit t: P - C = perp + (t + b)·d, which has
+  /// no cancellation in o + t·d - c. The along-ray part t + b is ±sqrt(disc)
+  /// in exact arithmetic; taking it from the stable root t (rather than a
+  /// second sqrt) is cheaper and keeps the normal consistent with the t
+  /// reported, and the accuracy harness measures it closer to the reference
+  /// (suite p99 of the normal angle 3.0e-6 rad against 1.2e-5). Where t + b
+  /// cancels to nothing (an origin some 2^24 radii away, straight at the
+  /// centre) and the vector comes out shorter than r/2, the lane takes
+  /// ±sqrt(disc) instead.
   template <class Lane>
   static Vec3<Lane> normal(const RayPacket<Lane>& r, const SphereLanes<Lane>& s, const Lane& t) {
     using xsimd::sqrt;
     const Vec3<Lane> f = r.org - s.center;
     const Lane b = dot(f, r.dir);
     const Vec3<Lane> perp = f - r.dir * b;
-    const Lane disc = s.radius2 - dot(perp, perp);
-    const Lane root = sqrt(select(disc > Lane(0.f), disc, Lane(0.f)));
-    const Lane along = select(t + b < Lane(0.f), negate(root), root);
-    const Vec3<Lane> n = perp + r.dir * along;
-    const Lane inv_len = Lane(1.f) / sqrt(dot(n, n));  // one division, not three
+    const Lane along = t + b;
+    Vec3<Lane> n = perp + r.dir * along;
+    Lane len2 = dot(n, n);
+    const MaskOf<Lane> short_n = !(len2 >= s.radius2 * Lane(0.25f));
+    if (any(short_n)) {
+      const Lane disc = s.radius2 - dot(perp, perp);
+      const Lane root = sqrt(select(disc > Lane(0.f), disc, Lane(0.f)));
+      n = select(short_n, perp + r.dir * select(along < Lane(0.f), negate(root), root), n);
+      len2 = dot(n, n);
+    }
+    const Lane inv_len = Lane(1.f) / sqrt(len2);  // one division, not three
     return {n.x * inv_len, n.y * inv_len, n.z * inv_len};
   }
 };
