@@ -24,23 +24,23 @@ struct StableMethod {
   template <class Lane>
   RAYPACK_HOT_INLINE static MaskOf<Lane> intersect(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
                                                     const Lane& tmax, Lane& t) {
-    // f from centre to origin; b = f·d is the (negated) distance to the foot point.
+    // f from centre to origin; b = f·d is the (negated) distance to the foot
+    // point. Both, and |f|², are the exact test's own values (no fused
+    // operations), computed once for the filter and the test.
     const Vec3<Lane> f = r.org - s.center;
-    {
-      // Cheap conservative rejection first: r² - (|f|² - b²) is the same
-      // discriminant with cancellation, off by a few ulps of |f|² + r² (and by
-      // (|d|² - 1)·b² = O(eps)·|f|²); a slack of 2^-18 of that (at least
-      // 2^-100, for denormal inputs) covers both and the FMA rounding, so no
-      // lane the exact test below accepts is rejected. Where |f|² could
-      // overflow (>= 2^100) the filter passes and the exact test decides.
-      const Lane fb = filter_dot(f, r.dir);
-      const Lane f2 = filter_dot(f, f);
-      const Lane slack = filter_fma(f2 + s.radius2, Lane(kFilterSlack), Lane(kFilterFloor));
-      const MaskOf<Lane> maybe = (filter_fma(fb, fb, slack - (f2 - s.radius2)) >= Lane(0.f)) ||
-                                 !(f2 < Lane(kFilterRange));
-      if (!any(maybe)) return no_lanes<Lane>();
-    }
-    return intersect_exact(r, s, tmax, t);
+    const Lane b = dot(f, r.dir);
+    const Lane f2 = dot(f, f);
+    // Cheap conservative rejection first: r² - (|f|² - b²) is the same
+    // discriminant with cancellation, off by a few ulps of |f|² + r² (and by
+    // (|d|² - 1)·b² = O(eps)·|f|²); a slack of 2^-18 of that (at least
+    // 2^-100, for denormal inputs) covers both and the FMA rounding, so no
+    // lane the exact test below accepts is rejected. Where |f|² could
+    // overflow (>= 2^100) the filter passes and the exact test decides.
+    const Lane slack = filter_fma(f2 + s.radius2, Lane(kFilterSlack), Lane(kFilterFloor));
+    const MaskOf<Lane> maybe =
+        (filter_fma(b, b, slack - (f2 - s.radius2)) >= Lane(0.f)) || !(f2 < Lane(kFilterRange));
+    if (!any(maybe)) return no_lanes<Lane>();
+    return exact(r, s, f, b, f2, tmax, t);
   }
 
   /// The exact test alone, for callers that already ran a conservative filter
@@ -50,8 +50,15 @@ struct StableMethod {
   static MaskOf<Lane> intersect_exact(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
                                       const Lane& tmax, Lane& t) {
     const Vec3<Lane> f = r.org - s.center;
-    const Lane b = dot(f, r.dir);
-    const Lane c = dot(f, f) - s.radius2;
+    return exact(r, s, f, dot(f, r.dir), dot(f, f), tmax, t);
+  }
+
+ private:
+  /// The test from f = o - c, b = f·d and |f|².
+  template <class Lane>
+  RAYPACK_HOT_INLINE static MaskOf<Lane> exact(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
+                                               const Vec3<Lane>& f, const Lane& b, const Lane& f2,
+                                               const Lane& tmax, Lane& t) {
     const Vec3<Lane> perp = f - r.dir * b;
     const Lane disc = s.radius2 - dot(perp, perp);
     MaskOf<Lane> hit = disc >= Lane(0.f);
@@ -60,6 +67,7 @@ struct StableMethod {
     // Stable roots: no -b + sqrt(disc) subtraction of nearly equal numbers.
     using xsimd::copysign;
     using xsimd::sqrt;
+    const Lane c = f2 - s.radius2;
     const Lane q = negate(b + copysign(sqrt(disc), b));
     const Lane t0 = c / q;
     const Lane near_t = select(t0 < q, t0, q);
@@ -68,29 +76,31 @@ struct StableMethod {
     return hit && (t >= r.tmin) && (t < tmax);
   }
 
-  /// Unit outward normal at the hit t: P - C = perp + (t + b)·d, which has
-  /// no cancellation in o + t·d - c. The along-ray part t + b is ±sqrt(disc)
-  /// in exact arithmetic; taking it from the stable root t (rather than a
-  /// second sqrt) is cheaper and keeps the normal consistent with the t
-  /// reported, and the accuracy harness measures it closer to the reference
-  /// (suite p99 of the normal angle 3.0e-6 rad against 1.2e-5). Where t + b
-  /// cancels to nothing (an origin some 2^24 radii away, straight at the
-  /// centre) and the vector comes out shorter than r/2, the lane takes
-  /// ±sqrt(disc) instead.
+ public:
+  /// Unit outward normal at the hit t, from P - C = f + t·d. With the stable
+  /// root that is as accurate as the perpendicular form perp + (t + b)·d it
+  /// equals in exact arithmetic (the accuracy harness gives the same normal
+  /// errors on every case, p99 3.0e-6 rad near surfaces), more accurate than
+  /// perp ± sqrt(disc)·d (1.2e-5: the second sqrt does not match the t
+  /// reported), and the cheapest: no second dot product or sqrt. Unlike the
+  /// textbook o + t·d - c it never subtracts two far-from-origin points.
+  /// Where f + t·d cancels to nothing (an origin some 2^24 radii away,
+  /// straight at the centre) and comes out shorter than r/2, the lane takes
+  /// the perpendicular vector and ±sqrt(disc) instead.
   template <class Lane>
   static Vec3<Lane> normal(const RayPacket<Lane>& r, const SphereLanes<Lane>& s, const Lane& t) {
     using xsimd::sqrt;
     const Vec3<Lane> f = r.org - s.center;
-    const Lane b = dot(f, r.dir);
-    const Vec3<Lane> perp = f - r.dir * b;
-    const Lane along = t + b;
-    Vec3<Lane> n = perp + r.dir * along;
+    Vec3<Lane> n = f + r.dir * t;
     Lane len2 = dot(n, n);
-    const MaskOf<Lane> short_n = !(len2 >= s.radius2 * Lane(0.25f));
+    // Lanes that missed (t = inf) give inf or NaN here and never take it.
+    const MaskOf<Lane> short_n = len2 < s.radius2 * Lane(0.25f);
     if (any(short_n)) {
+      const Lane b = dot(f, r.dir);
+      const Vec3<Lane> perp = f - r.dir * b;
       const Lane disc = s.radius2 - dot(perp, perp);
       const Lane root = sqrt(select(disc > Lane(0.f), disc, Lane(0.f)));
-      n = select(short_n, perp + r.dir * select(along < Lane(0.f), negate(root), root), n);
+      n = select(short_n, perp + r.dir * select(t + b < Lane(0.f), negate(root), root), n);
       len2 = dot(n, n);
     }
     const Lane inv_len = Lane(1.f) / sqrt(len2);  // one division, not three
