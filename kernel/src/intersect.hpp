@@ -47,7 +47,9 @@ inline void intersect_nearest_shared_origin(const detail::SceneView& s,
     };
     auto exact = [&](std::size_t i) {
       Lane t = hit.t;
-      const MaskOf<Lane> m = Method::intersect_exact(r, broadcast_sphere<Lane>(s, i), hit.t, t);
+      const Vec3<Lane> f = {Lane(shared.fx[i]), Lane(shared.fy[i]), Lane(shared.fz[i])};
+      const MaskOf<Lane> m =
+          Method::intersect_exact(r, broadcast_sphere<Lane>(s, i), f, Lane(shared.f2[i]), hit.t, t);
       if (any(m)) {
         hit.t = select(m, t, hit.t);
         hit.id = select(m, Lane(id_bits(int32_t(i))), hit.id);

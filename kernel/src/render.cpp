@@ -73,12 +73,15 @@ Status make_camera_frame(const Camera& c, CameraFrame* frame) {
 void fill_shared_origin(const SceneView& s, const float origin[3], float* storage,
                         SharedOriginSpheres* out) {
   const std::size_t n = s.sphere_count;
-  float *fx = storage, *fy = storage + n, *fz = storage + 2 * n, *k = storage + 3 * n;
+  float *fx = storage, *fy = storage + n, *fz = storage + 2 * n, *f2 = storage + 3 * n, *k = storage + 4 * n;
   for (std::size_t i = 0; i < n; ++i) {
     // f exactly as the kernels compute it (one float subtraction per component).
     fx[i] = origin[0] - s.cx[i];
     fy[i] = origin[1] - s.cy[i];
     fz[i] = origin[2] - s.cz[i];
+    // |f|² as dot() computes it in the kernels: three products, summed left
+    // to right, no fused operation (the build has -ffp-contract=off).
+    f2[i] = fx[i] * fx[i] + fy[i] * fy[i] + fz[i] * fz[i];
     const double f2 = double(fx[i]) * fx[i] + double(fy[i]) * fy[i] + double(fz[i]) * fz[i];
     const double r2 = double(s.radius2[i]);
     // Slack of 2^-18 (|f|² + r²) + 2^-100: far above the float errors of the
@@ -87,7 +90,7 @@ void fill_shared_origin(const SceneView& s, const float origin[3], float* storag
     k[i] = f2 < 0x1p100 ? float(r2 - f2 + (f2 + std::fabs(r2)) * 0x1p-18 + 0x1p-100)
                         : std::numeric_limits<float>::infinity();
   }
-  *out = {fx, fy, fz, k};
+  *out = {fx, fy, fz, f2, k};
 }
 
 }  // namespace detail
@@ -113,7 +116,7 @@ Status render(const Scene& scene, const Camera& camera, const RenderOptions& opt
   std::vector<float> shared_origin;
   if (view.bvh == nullptr) {
     try {
-      shared_origin.resize(view.sphere_count * 4);
+      shared_origin.resize(view.sphere_count * detail::SharedOriginSpheres::kFloatsPerSphere);
     } catch (const std::bad_alloc&) {
       return {StatusCode::OutOfMemory, "render: out of memory for per-sphere camera data"};
     }

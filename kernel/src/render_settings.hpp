@@ -17,11 +17,15 @@ struct RenderSettings {
 /// Per-sphere constants for packets whose rays all start at one point (the
 /// camera): f = origin - centre and k = r² - |f|² + slack, so a packet can
 /// reject a sphere with one dot product and one FMA per lane (see
-/// intersect_nearest_shared_origin). Built once per render.
+/// intersect_nearest_shared_origin), and f and |f|² as the kernels compute
+/// them, which the exact test then takes instead of recomputing. Built once
+/// per render (or per stream call).
 struct SharedOriginSpheres {
+  static constexpr std::size_t kFloatsPerSphere = 5;
   const float* fx = nullptr;
   const float* fy = nullptr;
   const float* fz = nullptr;
+  const float* f2 = nullptr;
   const float* k = nullptr;
 };
 
@@ -40,7 +44,7 @@ struct CameraFrame {
 Status make_camera_frame(const Camera& camera, CameraFrame* frame);
 
 struct SceneView;
-/// Fills `storage` (4 * sphere_count floats) with the scene's spheres seen
+/// Fills `storage` (SharedOriginSpheres::kFloatsPerSphere * sphere_count floats) with the scene's spheres seen
 /// from `origin` and points `out` at it.
 void fill_shared_origin(const SceneView& scene, const float origin[3], float* storage,
                         SharedOriginSpheres* out);

@@ -89,7 +89,7 @@ Status intersect(const Scene& scene, Isa isa, Method method, Accel accel, std::s
   const detail::SharedOriginSpheres* shared = nullptr;
   if (shared_origin && count >= kSharedOriginMinRays && view.bvh == nullptr && view.sphere_count > 0) {
     try {
-      storage.resize(view.sphere_count * 4);
+      storage.resize(view.sphere_count * detail::SharedOriginSpheres::kFloatsPerSphere);
       const float origin[3] = {rays.org_x[0], rays.org_y[0], rays.org_z[0]};
       detail::fill_shared_origin(view, origin, storage.data(), &spheres);
       shared = &spheres;

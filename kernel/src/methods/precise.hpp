@@ -34,6 +34,14 @@ struct PreciseMethod {
     return intersect_exact(r, s, tmax, t);
   }
 
+  /// The shared-origin form (intersect_nearest_shared_origin): the float f
+  /// and |f|² are not used, the double test makes its own.
+  template <class Lane>
+  static MaskOf<Lane> intersect_exact(const RayPacket<Lane>& r, const SphereLanes<Lane>& s, const Vec3<Lane>&,
+                                      const Lane&, const Lane& tmax, Lane& t) {
+    return intersect_exact(r, s, tmax, t);
+  }
+
   /// The double-precision test alone, for callers that already ran a
   /// conservative filter (intersect_nearest_shared_origin).
   template <class Lane>

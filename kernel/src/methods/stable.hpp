@@ -53,6 +53,14 @@ struct StableMethod {
     return exact(r, s, f, dot(f, r.dir), dot(f, f), tmax, t);
   }
 
+  /// The same, for rays sharing one origin, from f = o - c and |f|² computed
+  /// once per sphere with the same float operations (SharedOriginSpheres).
+  template <class Lane>
+  static MaskOf<Lane> intersect_exact(const RayPacket<Lane>& r, const SphereLanes<Lane>& s, const Vec3<Lane>& f,
+                                      const Lane& f2, const Lane& tmax, Lane& t) {
+    return exact(r, s, f, dot(f, r.dir), f2, tmax, t);
+  }
+
  private:
   /// The test from f = o - c, b = f·d and |f|².
   template <class Lane>
