@@ -21,6 +21,7 @@ add_library(raypack ${RAYPACK_LIBRARY_TYPE}
   src/c_api.cpp
   src/scene.cpp
   src/bvh/build.cpp
+  src/shadow/grid.cpp
   src/render.cpp
   src/stream.cpp
   src/dispatch.cpp

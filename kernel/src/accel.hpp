@@ -4,6 +4,7 @@
 
 #include "bvh/traverse.hpp"
 #include "intersect.hpp"
+#include "shadow/occluded.hpp"
 
 namespace raypack::RAYPACK_ISA {
 
@@ -38,7 +39,12 @@ inline void trace_nearest_camera(const detail::SceneView& s, const detail::Share
 /// shadow packet, the one a sphere-filling packet always reached.
 template <class Method, class Lane>
 inline MaskOf<Lane> trace_occluded(const detail::SceneView& s, const RayPacket<Lane>& r, int32_t skip = -1) {
-  if (s.bvh != nullptr) return bvh_occluded<Method>(*s.bvh, r, skip);
+  if (s.bvh != nullptr) {
+    // Rays towards a light go through its shadow grid when it serves them.
+    const MaskOf<Lane> live = active(r);
+    if (const detail::ShadowGrid* g = shadow_grid_for<Method>(s, r, live)) return grid_occluded<Method>(*g, s, r, live, skip);
+    return bvh_occluded<Method>(*s.bvh, r, skip);
+  }
   return occluded_any<Method>(s, r, skip);
 }
 

@@ -76,7 +76,7 @@ inline void intersect_nearest_shared_origin(const detail::SceneView& s,
 /// passes the sphere a shadow packet leaves (see trace_occluded).
 template <class Method, class Lane>
 inline MaskOf<Lane> occluded_any(const detail::SceneView& s, const RayPacket<Lane>& r, int32_t skip = -1) {
-  const MaskOf<Lane> inactive = !active(r);
+  const MaskOf<Lane> inactive = lanes_not(active(r));
   MaskOf<Lane> blocked = no_lanes<Lane>();
   for (std::size_t i = 0; i < s.sphere_count; ++i) {
     if (int32_t(i) == skip) continue;

@@ -115,10 +115,32 @@ inline xsimd::batch<float, A> next_up(const xsimd::batch<float, A>& v) {
   return select(v < F(std::numeric_limits<float>::infinity()), up, v);  // +inf and NaN unchanged
 }
 
-/// A mask with every lane false.
+/// A mask with every lane false. Made by a compare: xsimd 8.1 builds
+/// batch_bool(false) for AVX-512 from 16 bools in an out-of-line call, which
+/// cost a call per rejected sphere in the hot loops.
 template <class Lane>
 inline MaskOf<Lane> no_lanes() {
-  return MaskOf<Lane>(false);
+  if constexpr (std::is_same_v<Lane, float>) {
+    return false;
+  } else {
+    return Lane(0.f) != Lane(0.f);
+  }
+}
+
+/// The lanes where m is false. Use this, not !m: xsimd 8.1's operator! is
+/// m == batch_bool(false), which on AVX-512 costs that out-of-line call too.
+inline bool lanes_not(bool m) { return !m; }
+/// (Nor m ^ all-true: xsimd 8.1's AVX-512 mask xor is an or.)
+template <class A>
+inline xsimd::batch_bool<float, A> lanes_not(const xsimd::batch_bool<float, A>& m) {
+  using M = xsimd::batch_bool<float, A>;
+  if constexpr (xsimd::batch<float, A>::size == 16) {
+    using Bits = typename M::register_type;  // __mmask16
+    return M(Bits(~static_cast<Bits>(m)));
+  } else {
+    using Lane = xsimd::batch<float, A>;
+    return m ^ (Lane(0.f) == Lane(0.f));
+  }
 }
 
 template <class Lane>

@@ -35,7 +35,7 @@ inline MaskOf<Lane> needs_refinement(const RayPacket<Lane>& r, const SphereLanes
   const MaskOf<Lane> grazing = disc * Lane(64.f) < s.radius2;
   const MaskOf<Lane> deep = f2 > Lane(64.f) * t * t;
   const MaskOf<Lane> near_outside = (c >= Lane(0.f)) && (c * Lane(16.f) < s.radius2);
-  return hit && (grazing || deep) && !near_outside;
+  return hit && (grazing || deep) && lanes_not(near_outside);
 }
 
 /// Replaces t of the refined lanes by the double-precision root. The float

@@ -32,7 +32,8 @@ SceneView view_of(const SceneData& d, Accel accel) {
                    d.radius.data(), d.radius2.data(), d.albedo_r.data(),
                    d.albedo_g.data(), d.albedo_b.data(), d.light_count, d.light_x.data(),
                    d.light_y.data(), d.light_z.data(), d.radiance_r.data(), d.radiance_g.data(),
-                   d.radiance_b.data(), {d.background[0], d.background[1], d.background[2]}, bvh};
+                   d.radiance_b.data(), {d.background[0], d.background[1], d.background[2]}, bvh,
+                   bvh ? d.shadow_grids.data() : nullptr, bvh ? d.shadow_grids.size() : 0};
 }
 
 }  // namespace detail
@@ -190,6 +191,15 @@ Status Scene::commit(unsigned build_threads) {
   } catch (const std::bad_alloc&) {
     return {StatusCode::OutOfMemory, "commit: out of memory building the BVH over " + std::to_string(n) + " spheres"};
   }
+  try {
+    if (n > 0)
+      d.shadow_grids = detail::build_shadow_grids(n, d.cx.data(), d.cy.data(), d.cz.data(), d.radius.data(),
+                                                  d.lights.size(), d.light_x.data(), d.light_y.data(),
+                                                  d.light_z.data());
+  } catch (const std::bad_alloc&) {
+    d.bvh.reset();
+    return {StatusCode::OutOfMemory, "commit: out of memory building the shadow grids over " + std::to_string(n) + " spheres"};
+  }
   d.sphere_count = n;
   d.padded_count = padded;
   d.light_count = d.lights.size();
@@ -200,7 +210,11 @@ Status Scene::commit(unsigned build_threads) {
 }
 
 bool Scene::committed() const { return data_->committed; }
-std::size_t Scene::accel_bytes() const { return data_->bvh ? data_->bvh->bytes() : 0; }
+std::size_t Scene::accel_bytes() const {
+  std::size_t bytes = data_->bvh ? data_->bvh->bytes() : 0;
+  for (const detail::ShadowGrid& g : data_->shadow_grids) bytes += g.bytes();
+  return bytes;
+}
 std::size_t Scene::sphere_count() const {
   return data_->committed ? data_->sphere_count : data_->spheres.size();
 }

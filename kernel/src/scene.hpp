@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bvh/bvh.hpp"
+#include "shadow/grid.hpp"
 #include "raypack/raypack.hpp"
 
 namespace raypack::detail {
@@ -49,6 +50,7 @@ struct SceneData {
   FloatArray light_x, light_y, light_z, radiance_r, radiance_g, radiance_b;
   // Built by commit() for any non-empty scene (Accel decides per call whether it is used).
   std::unique_ptr<Bvh> bvh;
+  std::vector<ShadowGrid> shadow_grids;  ///< one per light, with the BVH
 };
 
 /// Read-only view the ISA kernels get (plain pointers, no allocator types).
@@ -62,6 +64,8 @@ struct SceneView {
   const float *radiance_r, *radiance_g, *radiance_b;
   float background[3];
   const Bvh* bvh;  ///< null: brute force
+  const ShadowGrid* shadow_grids;  ///< one per light, or null: with the BVH only
+  std::size_t shadow_grid_count;
 };
 
 /// The view for one call; `accel` decides whether it carries the BVH.

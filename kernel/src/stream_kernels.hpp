@@ -48,7 +48,7 @@ inline StreamPacket<Lane> load_stream_packet(const RayStream& rays, std::size_t 
   // the caller gave empty (tnear > tfar) stays empty: scaled by |d| the two
   // could round together (a denormal tnear over tfar = 0 both become 0).
   const Lane inf(std::numeric_limits<float>::infinity());
-  const MaskOf<Lane> empty = !(v[6] <= v[7]);
+  const MaskOf<Lane> empty = lanes_not(v[6] <= v[7]);
   return {{{v[0], v[1], v[2]}, {d.x / length, d.y / length, d.z / length}, select(empty, inf, v[6] * length),
            select(empty, -inf, next_up(v[7] * length))},
           length, v[6], v[7]};

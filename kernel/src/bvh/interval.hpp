@@ -32,8 +32,13 @@ using ChildLane = typename ChildLaneOf<Lane>::Type;
 inline uint32_t mask_bits(bool m) { return m ? 1u : 0u; }
 template <class A>
 inline uint32_t mask_bits(const xsimd::batch_bool<float, A>& m) {
-  static_assert(xsimd::batch<float, A>::size == 8, "child lanes are 8 floats");
-  return uint32_t(_mm256_movemask_ps(m));
+  constexpr std::size_t kLanes = xsimd::batch<float, A>::size;
+  static_assert(kLanes == 8 || kLanes == 16, "8 lanes (AVX2) or 16 (AVX-512)");
+  if constexpr (kLanes == 8) {
+    return uint32_t(_mm256_movemask_ps(m));
+  } else {
+    return uint32_t(static_cast<uint16_t>(m));  // an AVX-512 mask register (__mmask16) is the bits
+  }
 }
 
 /// The packet as a beam: origin and reciprocal-direction intervals over its

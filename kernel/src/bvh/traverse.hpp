@@ -188,22 +188,22 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
 /// range emptied) at its first blocker, the packet once every lane is done.
 template <class Method, class Lane>
 inline MaskOf<Lane> bvh_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& r, int32_t skip = -1) {
-  const MaskOf<Lane> inactive = !active(r);
-  MaskOf<Lane> blocked = inactive && !inactive;
+  const MaskOf<Lane> inactive = lanes_not(active(r));
+  MaskOf<Lane> blocked = no_lanes<Lane>();
   if (bvh.nodes.empty() || all(inactive)) return blocked;
   const BoxFrame<Lane> frame = box_frame<Method>(bvh, r);
-  const Beam beam = make_beam(frame.org, frame.inv, frame.widen, r.tmin, !inactive);
+  const Beam beam = make_beam(frame.org, frame.inv, frame.widen, r.tmin, lanes_not(inactive));
   if (!beam_pays<Lane>(bvh, beam)) {
     constexpr std::size_t W = kWidth<Lane>;
     alignas(64) float flags[W] = {};
-    for_each_single(frame, r, !inactive, [&](std::size_t l, const SingleRay& s) {
+    for_each_single(frame, r, lanes_not(inactive), [&](std::size_t l, const SingleRay& s) {
       flags[l] = single_occluded<Method, ChildLane<Lane>>(bvh, s, skip) ? 1.f : 0.f;
     });
     return load<Lane>(flags) != Lane(0.f);
   }
   const Lane inf(std::numeric_limits<float>::infinity());
   Lane tlimit = r.tmax;
-  float limit = reduce_max(select(!inactive, r.tmax, -inf));
+  float limit = reduce_max(select(lanes_not(inactive), r.tmax, -inf));
   uint32_t stack[kBvhStackSize];
   std::size_t top = 0;
   stack[top++] = 0;
@@ -219,7 +219,7 @@ inline MaskOf<Lane> bvh_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& 
         blocked = blocked || m;
         if (all(blocked || inactive)) return blocked;
         tlimit = select(blocked, -inf, tlimit);
-        limit = reduce_max(select(!inactive, tlimit, -inf));
+        limit = reduce_max(select(lanes_not(inactive), tlimit, -inf));
       }
       continue;
     }

@@ -19,7 +19,7 @@ inline Vec3<Lane> normal_from_hit_point(const RayPacket<Lane>& r, const SphereLa
   using xsimd::sqrt;
   const Vec3<Lane> n = (r.org + r.dir * t) - s.center;
   const Lane len = sqrt(dot(n, n));
-  const MaskOf<Lane> degenerate = !(len > Lane(0.f));
+  const MaskOf<Lane> degenerate = lanes_not(len > Lane(0.f));
   const Lane safe = select(degenerate, Lane(1.f), len);
   return select(degenerate, Vec3<Lane>{negate(r.dir.x), negate(r.dir.y), negate(r.dir.z)},
                 Vec3<Lane>{n.x / safe, n.y / safe, n.z / safe});

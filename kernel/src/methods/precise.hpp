@@ -29,7 +29,7 @@ struct PreciseMethod {
     const Vec3<Lane> fperp = ff - r.dir * fb;
     const Lane f2 = dot(ff, ff);
     const Lane slack = (f2 + xsimd::abs(s.radius2)) * Lane(kFilterSlack) + Lane(kFilterFloor);
-    const MaskOf<Lane> maybe = (s.radius2 - dot(fperp, fperp) >= -slack) || !(f2 < Lane(kFilterRange));
+    const MaskOf<Lane> maybe = (s.radius2 - dot(fperp, fperp) >= -slack) || lanes_not(f2 < Lane(kFilterRange));
     if (!any(maybe)) return no_lanes<Lane>();
     return intersect_exact(r, s, tmax, t);
   }

@@ -20,13 +20,24 @@ inline SphereLanes<Lane> broadcast_sphere(const detail::SceneView& s, std::size_
 }
 
 /// Per-lane load of array[id]; `id` holds int32 bits and must be a valid index in every lane.
+/// Not xsimd 8.1's batch gather, which is a generic element-by-element loop
+/// in an out-of-line call on AVX2 and AVX-512 alike. AVX-512 uses the
+/// hardware gather; AVX2 eight plain loads, inline (vgatherdps gave wrong
+/// lanes under the qemu Haswell emulation the ctest qemu.haswell runs, while
+/// native runs agreed).
 template <class Lane>
 inline Lane gather(const float* array, const Lane& id) {
   if constexpr (std::is_same_v<Lane, float>) {
     return array[bits_id(id)];
+  } else if constexpr (kWidth<Lane> == 8) {
+    alignas(32) int32_t i[8];
+    xsimd::bitwise_cast<xsimd::batch<int32_t, typename Lane::arch_type>>(id).store_aligned(i);
+    alignas(32) float v[8];
+    for (int k = 0; k < 8; ++k) v[k] = array[i[k]];
+    return Lane::load_aligned(v);
   } else {
-    using A = typename Lane::arch_type;
-    return Lane::gather(array, xsimd::bitwise_cast<xsimd::batch<int32_t, A>>(id));
+    static_assert(kWidth<Lane> == 16, "AVX2 or AVX-512 lanes");
+    return _mm512_i32gather_ps(_mm512_castps_si512(id), array, 4);
   }
 }
 

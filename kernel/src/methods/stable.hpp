@@ -38,7 +38,7 @@ struct StableMethod {
     // overflow (>= 2^100) the filter passes and the exact test decides.
     const Lane slack = filter_fma(f2 + s.radius2, Lane(kFilterSlack), Lane(kFilterFloor));
     const MaskOf<Lane> maybe =
-        (filter_fma(b, b, slack - (f2 - s.radius2)) >= Lane(0.f)) || !(f2 < Lane(kFilterRange));
+        (filter_fma(b, b, slack - (f2 - s.radius2)) >= Lane(0.f)) || lanes_not(f2 < Lane(kFilterRange));
     if (!any(maybe)) return no_lanes<Lane>();
     return exact(r, s, f, b, f2, tmax, t);
   }

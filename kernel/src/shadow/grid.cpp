@@ -1,0 +1,140 @@
+// Builds the shadow grids (grid.hpp): project every sphere along the light,
+// widen its disc by the margin, and list it in every cell the disc's square
+// touches (or in the big list when that is many cells). Two passes (count,
+// fill), spheres in index order, so the grid depends only on the scene.
+#include "grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace raypack::detail {
+namespace {
+
+/// A disc whose square covers more cells than this goes to the big list.
+constexpr uint64_t kMaxCellsPerSphere = 64;
+/// About this many cells per sphere, and at most this many cells per axis.
+constexpr double kCellsPerSphere = 2.0;
+constexpr double kMaxCellsPerAxis = 8192.0;
+
+struct Projected {
+  double u, v, r;  ///< centre in the plane, widened radius
+};
+
+ShadowGrid build_one(std::size_t count, const float* cx, const float* cy, const float* cz,
+                     const float* radius, const float to_light[3], const double box_lo[3],
+                     const double box_hi[3]) {
+  ShadowGrid g;
+  for (int k = 0; k < 3; ++k) g.dir[k] = to_light[k];
+  // Basis across the light, in double.
+  double d[3] = {to_light[0], to_light[1], to_light[2]};
+  const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  for (double& c : d) c /= len;
+  int least = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::fabs(d[k]) < std::fabs(d[least])) least = k;
+  double a[3] = {0, 0, 0};
+  a[least] = 1.0;
+  double e1[3] = {d[1] * a[2] - d[2] * a[1], d[2] * a[0] - d[0] * a[2], d[0] * a[1] - d[1] * a[0]};
+  const double l1 = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+  for (double& c : e1) c /= l1;
+  const double e2[3] = {d[1] * e1[2] - d[2] * e1[1], d[2] * e1[0] - d[0] * e1[2], d[0] * e1[1] - d[1] * e1[0]};
+  for (int k = 0; k < 3; ++k) g.e1[k] = e1[k], g.e2[k] = e2[k];
+
+  // The margin: the method's error bound for any origin in the (slightly
+  // widened) box, doubled to cover rays up to kDirectionTolerance off the
+  // light's direction, plus the rounding of these double projections.
+  double diagonal = 0.0, largest = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    diagonal += box_hi[k] - box_lo[k];
+    largest = std::max({largest, std::fabs(box_lo[k]), std::fabs(box_hi[k])});
+  }
+  const double margin = 2.0 * ShadowGrid::kRelativeMargin * diagonal + 0x1p-40 * largest + 1e-30;
+  for (int k = 0; k < 3; ++k) g.box_lo[k] = float(box_lo[k]), g.box_hi[k] = float(box_hi[k]);
+
+  std::vector<Projected> p(count);
+  double umin = std::numeric_limits<double>::infinity(), vmin = umin, umax = -umin, vmax = -umin;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double x = cx[i], y = cy[i], z = cz[i];
+    p[i] = {x * e1[0] + y * e1[1] + z * e1[2], x * e2[0] + y * e2[1] + z * e2[2], double(radius[i]) + margin};
+    umin = std::min(umin, p[i].u - p[i].r), umax = std::max(umax, p[i].u + p[i].r);
+    vmin = std::min(vmin, p[i].v - p[i].r), vmax = std::max(vmax, p[i].v + p[i].r);
+  }
+  const double wu = umax - umin, wv = vmax - vmin;
+  double cell = std::sqrt(wu * wv / (kCellsPerSphere * double(count)));
+  cell = std::max({cell, wu / kMaxCellsPerAxis, wv / kMaxCellsPerAxis, 1e-300});
+  g.u0 = umin, g.v0 = vmin, g.inv_cell = 1.0 / cell;
+  g.nu = uint32_t(std::min(kMaxCellsPerAxis, std::floor(wu * g.inv_cell))) + 1;
+  g.nv = uint32_t(std::min(kMaxCellsPerAxis, std::floor(wv * g.inv_cell))) + 1;
+
+  // The cells a disc's square covers, clamped to the grid (the query clamps the same way).
+  auto cell_of = [&](double w, double w0, uint32_t n) {
+    const double c = std::floor((w - w0) * g.inv_cell);
+    return uint32_t(std::min(std::max(c, 0.0), double(n - 1)));
+  };
+  struct Span {
+    uint32_t u0, u1, v0, v1;
+  };
+  auto span = [&](const Projected& q) {
+    return Span{cell_of(q.u - q.r, g.u0, g.nu), cell_of(q.u + q.r, g.u0, g.nu), cell_of(q.v - q.r, g.v0, g.nv),
+                cell_of(q.v + q.r, g.v0, g.nv)};
+  };
+  auto is_big = [](const Span& s) {
+    return uint64_t(s.u1 - s.u0 + 1) * uint64_t(s.v1 - s.v0 + 1) > kMaxCellsPerSphere;
+  };
+  const std::size_t cells = std::size_t(g.nu) * g.nv;
+  g.cell_start.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < count; ++i) {
+    const Span s = span(p[i]);
+    if (is_big(s)) {
+      ++g.big_count;
+      continue;
+    }
+    for (uint32_t v = s.v0; v <= s.v1; ++v)
+      for (uint32_t u = s.u0; u <= s.u1; ++u) ++g.cell_start[std::size_t(v) * g.nu + u + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) g.cell_start[c + 1] += g.cell_start[c];
+  g.ids.assign(g.cell_start[cells] + ShadowGrid::kPad, 0);
+  g.big.assign(g.big_count + ShadowGrid::kPad, 0);
+  std::vector<uint32_t> fill(g.cell_start.begin(), g.cell_start.end() - 1);
+  std::size_t nbig = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const Span s = span(p[i]);
+    if (is_big(s)) {
+      g.big[nbig++] = int32_t(i);
+      continue;
+    }
+    for (uint32_t v = s.v0; v <= s.v1; ++v)
+      for (uint32_t u = s.u0; u <= s.u1; ++u) g.ids[fill[std::size_t(v) * g.nu + u]++] = int32_t(i);
+  }
+  return g;
+}
+
+}  // namespace
+
+std::vector<ShadowGrid> build_shadow_grids(std::size_t count, const float* cx, const float* cy,
+                                           const float* cz, const float* radius, std::size_t light_count,
+                                           const float* light_x, const float* light_y, const float* light_z) {
+  std::vector<ShadowGrid> grids;
+  if (count == 0) return grids;
+  // The spheres' box, widened by 2^-10 of its size (origins just off a surface stay inside).
+  double lo[3], hi[3];
+  const float* c[3] = {cx, cy, cz};
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = std::numeric_limits<double>::infinity(), hi[k] = -lo[k];
+    for (std::size_t i = 0; i < count; ++i)
+      lo[k] = std::min(lo[k], double(c[k][i]) - radius[i]), hi[k] = std::max(hi[k], double(c[k][i]) + radius[i]);
+  }
+  for (int k = 0; k < 3; ++k) {
+    const double pad = (hi[k] - lo[k]) * 0x1p-10 + 1e-30;
+    lo[k] -= pad, hi[k] += pad;
+  }
+  grids.reserve(light_count);
+  for (std::size_t l = 0; l < light_count; ++l) {
+    const float to_light[3] = {light_x[l], light_y[l], light_z[l]};
+    grids.push_back(build_one(count, cx, cy, cz, radius, to_light, lo, hi));
+  }
+  return grids;
+}
+
+}  // namespace raypack::detail

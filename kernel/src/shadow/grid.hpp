@@ -1,0 +1,57 @@
+// Shadow grids: every ray towards a distant light has the same direction, so
+// whether it meets a sphere is a 2D question. Seen along the light, a sphere
+// is a disc and a ray a point; a ray can only meet the spheres whose disc
+// covers its point. A grid over the plane across the light lists, per cell,
+// the spheres whose disc (widened by the method's error margin) touches the
+// cell; a shadow ray tests only its cell's list with the method's exact test,
+// so its answer is the brute-force answer, found with a few tests instead of
+// a tree walk.
+//
+// Baseline code (no xsimd, no ISA flags): built by grid.cpp at commit, one grid
+// per light, alongside the BVH; read by the ISA kernels in occluded.hpp.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace raypack::detail {
+
+struct ShadowGrid {
+  /// Spare entries after the last id of `ids` and `big`, so a list reads as
+  /// full-width loads (lanes past its end are masked).
+  static constexpr std::size_t kPad = 16;
+  /// The disc widening, relative to the L1 diagonal of the scene's box: the
+  /// BVH's margin for stable and precise (bvh/margin.hpp). Methods with a
+  /// larger margin (naive, geometric) do not use the grids.
+  static constexpr double kRelativeMargin = 1.0 / 65536.0;
+  /// Rays within this of the light's unit vector, per component, use its
+  /// grid: over an origin-to-centre distance d they stray at most
+  /// sqrt(3)·2^-20·d across it, which the doubled margin covers.
+  static constexpr float kDirectionTolerance = 1.f / 1048576.f;
+
+  float dir[3] = {0.f, 0.f, 0.f};  ///< the light's to-light direction (unit)
+  double e1[3] = {0, 0, 0}, e2[3] = {0, 0, 0};  ///< orthonormal basis of the plane across dir
+  double u0 = 0, v0 = 0, inv_cell = 0;          ///< cell (u, v): floor((u - u0)·inv_cell), ...
+  uint32_t nu = 0, nv = 0;                      ///< cells per axis (0: no sphere in cells)
+  /// Origins outside this box (the spheres' box) are not served: the margin
+  /// assumes an origin within the box's diagonal of every centre.
+  float box_lo[3] = {0.f, 0.f, 0.f}, box_hi[3] = {0.f, 0.f, 0.f};
+  std::vector<uint32_t> cell_start;  ///< nu·nv + 1 offsets into ids
+  std::vector<int32_t> ids;          ///< sphere indices by cell, ascending in each cell
+  /// Spheres whose disc spans too many cells to list (a ground sphere): every ray tests them.
+  std::vector<int32_t> big;
+  std::size_t big_count = 0;
+
+  std::size_t bytes() const {
+    return (cell_start.capacity() + ids.capacity() + big.capacity()) * sizeof(uint32_t);
+  }
+};
+
+/// One grid per light (to-light directions light_x/y/z[l], unit) over
+/// spheres [0, count). Throws std::bad_alloc when memory runs out.
+std::vector<ShadowGrid> build_shadow_grids(std::size_t count, const float* cx, const float* cy,
+                                           const float* cz, const float* radius, std::size_t light_count,
+                                           const float* light_x, const float* light_y, const float* light_z);
+
+}  // namespace raypack::detail

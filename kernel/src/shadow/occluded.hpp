@@ -1,0 +1,98 @@
+// Any-hit of shadow packets through a shadow grid (grid.hpp): each ray looks
+// up its cell and runs the method's exact test on that cell's spheres and the
+// big ones, 8 spheres at a time. The grid lists every sphere whose disc the
+// ray's point could fall in (margins as the BVH's), so the answer is the
+// brute-force answer.
+#pragma once
+
+#include <cmath>
+
+#include "../bvh/interval.hpp"
+#include "../bvh/margin.hpp"
+#include "../bvh/single.hpp"
+#include "../methods/sphere_lanes.hpp"
+#include "grid.hpp"
+
+namespace raypack::RAYPACK_ISA {
+
+/// The grid that serves packet `r`, or null: every live ray must go in the
+/// grid's direction (to kDirectionTolerance) and start inside its box, and the method's
+/// error must be covered by the grid's margin.
+template <class Method, class Lane>
+inline const detail::ShadowGrid* shadow_grid_for(const detail::SceneView& s, const RayPacket<Lane>& r,
+                                                 const MaskOf<Lane>& live) {
+  if constexpr (double(BvhMargin<Method>::kRelative) > detail::ShadowGrid::kRelativeMargin) {
+    return nullptr;
+  } else {
+    for (std::size_t l = 0; l < s.shadow_grid_count; ++l) {
+      const detail::ShadowGrid& g = s.shadow_grids[l];
+      // Within kDirectionTolerance per component (NaN never is): the stream
+      // API renormalises directions, which can move the light's vector an ulp.
+      using xsimd::abs;
+      const Lane tol(detail::ShadowGrid::kDirectionTolerance);
+      const MaskOf<Lane> same = ((abs(r.dir.x - Lane(g.dir[0])) <= tol) && (abs(r.dir.y - Lane(g.dir[1])) <= tol)) &&
+                                (abs(r.dir.z - Lane(g.dir[2])) <= tol);
+      if (!all(same || lanes_not(live))) continue;
+      const MaskOf<Lane> inside =
+          ((r.org.x >= Lane(g.box_lo[0]) && r.org.x <= Lane(g.box_hi[0])) &&
+           (r.org.y >= Lane(g.box_lo[1]) && r.org.y <= Lane(g.box_hi[1]))) &&
+          (r.org.z >= Lane(g.box_lo[2]) && r.org.z <= Lane(g.box_hi[2]));
+      return all(inside || lanes_not(live)) ? &g : nullptr;
+    }
+    return nullptr;
+  }
+}
+
+/// Whether some sphere of ids[0, count) other than `skip` lies in [tmin, tmax) of one ray.
+template <class Method, class C>
+inline bool listed_occluded(const detail::SceneView& s, const int32_t* ids, std::size_t count,
+                            const RayPacket<C>& ray, int32_t skip) {
+  constexpr std::size_t CW = kWidth<C>;
+  for (std::size_t k = 0; k < count; k += CW) {
+    // The ids as int32 bits in float lanes, the form gather() takes.
+    const C id = load<C>(reinterpret_cast<const float*>(ids + k));
+    C t = ray.tmax;
+    MaskOf<C> m = Method::intersect(ray, gather_sphere(s, id), ray.tmax, t);
+    m = m && first_lanes<C>(count - k);
+    if (!any(m)) continue;
+    for (uint32_t bits = mask_bits(m); bits != 0; bits &= bits - 1)
+      if (ids[k + unsigned(__builtin_ctz(bits))] != skip) return true;
+  }
+  return false;
+}
+
+/// Lanes of `r` (whose grid is `g`, see shadow_grid_for) for which some
+/// sphere other than `skip` lies in [tmin, tmax).
+template <class Method, class Lane>
+inline MaskOf<Lane> grid_occluded(const detail::ShadowGrid& g, const detail::SceneView& s,
+                                  const RayPacket<Lane>& r, const MaskOf<Lane>& live, int32_t skip) {
+  using C = Lane;  // candidates a full register at a time
+  constexpr std::size_t W = kWidth<Lane>;
+  alignas(64) float ox[W], oy[W], oz[W], tmin[W], tmax[W], on[W], out[W];
+  store(r.org.x, ox), store(r.org.y, oy), store(r.org.z, oz), store(r.tmin, tmin), store(r.tmax, tmax);
+  store(select(live, Lane(1.f), Lane(0.f)), on);
+  const RayPacket<C> base = {{C(0.f), C(0.f), C(0.f)}, {C(g.dir[0]), C(g.dir[1]), C(g.dir[2])}, C(0.f), C(0.f)};
+  for (std::size_t l = 0; l < W; ++l) {
+    out[l] = 0.f;
+    if (on[l] == 0.f) continue;
+    RayPacket<C> ray = base;
+    ray.org = {C(ox[l]), C(oy[l]), C(oz[l])};
+    ray.tmin = C(tmin[l]), ray.tmax = C(tmax[l]);
+    bool blocked = listed_occluded<Method>(s, g.big.data(), g.big_count, ray, skip);
+    if (!blocked) {
+      const double x = ox[l], y = oy[l], z = oz[l];
+      const double cu = std::floor((x * g.e1[0] + y * g.e1[1] + z * g.e1[2] - g.u0) * g.inv_cell);
+      const double cv = std::floor((x * g.e2[0] + y * g.e2[1] + z * g.e2[2] - g.v0) * g.inv_cell);
+      // Outside the grid's rectangle no listed disc can hold the point.
+      if (cu >= 0.0 && cv >= 0.0 && cu < double(g.nu) && cv < double(g.nv)) {
+        const std::size_t cell = std::size_t(cv) * g.nu + std::size_t(cu);
+        const uint32_t first = g.cell_start[cell];
+        blocked = listed_occluded<Method>(s, g.ids.data() + first, g.cell_start[cell + 1] - first, ray, skip);
+      }
+    }
+    out[l] = blocked ? 1.f : 0.f;
+  }
+  return load<Lane>(out) != Lane(0.f);
+}
+
+}  // namespace raypack::RAYPACK_ISA
