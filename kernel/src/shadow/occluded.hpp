@@ -66,7 +66,7 @@ inline bool listed_occluded(const detail::SceneView& s, const int32_t* ids, std:
 template <class Method, class Lane>
 inline MaskOf<Lane> grid_occluded(const detail::ShadowGrid& g, const detail::SceneView& s,
                                   const RayPacket<Lane>& r, const MaskOf<Lane>& live, int32_t skip) {
-  using C = Lane;  // candidates a full register at a time
+  using C = ChildLane<Lane>;  // candidates 8 at a time (cells hold a few)
   constexpr std::size_t W = kWidth<Lane>;
   alignas(64) float ox[W], oy[W], oz[W], tmin[W], tmax[W], on[W], out[W];
   store(r.org.x, ox), store(r.org.y, oy), store(r.org.z, oz), store(r.tmin, tmin), store(r.tmax, tmax);
