@@ -20,24 +20,22 @@ inline SphereLanes<Lane> broadcast_sphere(const detail::SceneView& s, std::size_
 }
 
 /// Per-lane load of array[id]; `id` holds int32 bits and must be a valid index in every lane.
-/// Not xsimd 8.1's batch gather, which is a generic element-by-element loop
-/// in an out-of-line call on AVX2 and AVX-512 alike. AVX-512 uses the
-/// hardware gather; AVX2 eight plain loads, inline (vgatherdps gave wrong
-/// lanes under the qemu Haswell emulation the ctest qemu.haswell runs, while
-/// native runs agreed).
+/// Plain loads, inline: xsimd 8.1's batch gather is a generic element-by-
+/// element loop in an out-of-line call. Not the hardware gather either: AVX2
+/// vgatherdps gave wrong lanes under the qemu Haswell emulation that ctest's
+/// qemu.haswell runs (native runs agreed); on AVX-512, renders measured the
+/// same either way (default scene and random-65536, one thread, 4 rounds).
 template <class Lane>
 inline Lane gather(const float* array, const Lane& id) {
   if constexpr (std::is_same_v<Lane, float>) {
     return array[bits_id(id)];
-  } else if constexpr (kWidth<Lane> == 8) {
-    alignas(32) int32_t i[8];
-    xsimd::bitwise_cast<xsimd::batch<int32_t, typename Lane::arch_type>>(id).store_aligned(i);
-    alignas(32) float v[8];
-    for (int k = 0; k < 8; ++k) v[k] = array[i[k]];
-    return Lane::load_aligned(v);
   } else {
-    static_assert(kWidth<Lane> == 16, "AVX2 or AVX-512 lanes");
-    return _mm512_i32gather_ps(_mm512_castps_si512(id), array, 4);
+    constexpr std::size_t W = kWidth<Lane>;
+    alignas(64) int32_t i[W];
+    xsimd::bitwise_cast<xsimd::batch<int32_t, typename Lane::arch_type>>(id).store_aligned(i);
+    alignas(64) float v[W];
+    for (std::size_t k = 0; k < W; ++k) v[k] = array[i[k]];
+    return Lane::load_aligned(v);
   }
 }
 
