@@ -4,6 +4,7 @@
 
 #include "methods/sphere_lanes.hpp"
 #include "packet.hpp"
+#include "render_settings.hpp"
 
 namespace raypack::RAYPACK_ISA {
 

@@ -68,16 +68,15 @@ inline MaskOf<Lane> grid_occluded(const detail::ShadowGrid& g, const detail::Sce
                                   const RayPacket<Lane>& r, const MaskOf<Lane>& live, int32_t skip) {
   using C = ChildLane<Lane>;  // candidates 8 at a time (cells hold a few)
   constexpr std::size_t W = kWidth<Lane>;
-  alignas(64) float ox[W], oy[W], oz[W], tmin[W], tmax[W], on[W], out[W];
+  alignas(64) float ox[W], oy[W], oz[W], dx[W], dy[W], dz[W], tmin[W], tmax[W], on[W], out[W];
   store(r.org.x, ox), store(r.org.y, oy), store(r.org.z, oz), store(r.tmin, tmin), store(r.tmax, tmax);
+  store(r.dir.x, dx), store(r.dir.y, dy), store(r.dir.z, dz);
   store(select(live, Lane(1.f), Lane(0.f)), on);
-  const RayPacket<C> base = {{C(0.f), C(0.f), C(0.f)}, {C(g.dir[0]), C(g.dir[1]), C(g.dir[2])}, C(0.f), C(0.f)};
   for (std::size_t l = 0; l < W; ++l) {
     out[l] = 0.f;
     if (on[l] == 0.f) continue;
-    RayPacket<C> ray = base;
-    ray.org = {C(ox[l]), C(oy[l]), C(oz[l])};
-    ray.tmin = C(tmin[l]), ray.tmax = C(tmax[l]);
+    // The ray's own direction (within kDirectionTolerance of the grid's), as brute force tests it.
+    const RayPacket<C> ray = {{C(ox[l]), C(oy[l]), C(oz[l])}, {C(dx[l]), C(dy[l]), C(dz[l])}, C(tmin[l]), C(tmax[l])};
     bool blocked = listed_occluded<Method>(s, g.big.data(), g.big_count, ray, skip);
     if (!blocked) {
       const double x = ox[l], y = oy[l], z = oz[l];
