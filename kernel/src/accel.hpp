@@ -1,5 +1,6 @@
-// The one place the kernels choose brute force or the BVH: the scene view
-// carries a BVH pointer when the scene's acceleration choice is the BVH.
+// The one place the kernels choose brute force, the BVH or a shadow grid: the
+// scene view carries the BVH (and the lights' shadow grids) when the scene's
+// acceleration choice is the BVH; shadow packets along a light take its grid.
 #pragma once
 
 #include "bvh/traverse.hpp"
@@ -42,7 +43,8 @@ inline MaskOf<Lane> trace_occluded(const detail::SceneView& s, const RayPacket<L
   if (s.bvh != nullptr) {
     // Rays towards a light go through its shadow grid when it serves them.
     const MaskOf<Lane> live = active(r);
-    if (const detail::ShadowGrid* g = shadow_grid_for<Method>(s, r, live)) return grid_occluded<Method>(*g, s, r, live, skip);
+    if (const detail::ShadowGrid* g = shadow_grid_for<Method>(s, r, live))
+      return grid_occluded<Method>(*g, s, r, live, skip);
     return bvh_occluded<Method>(*s.bvh, r, skip);
   }
   return occluded_any<Method>(s, r, skip);
