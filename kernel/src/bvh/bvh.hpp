@@ -83,11 +83,12 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
                                unsigned threads);
 
 /// Scenes with more spheres than this render faster through the BVH.
-/// Measured (random-N, 1024x768, Lambert + shadows, one thread, CPU time):
-/// at 32 spheres brute force wins on AVX-512 (146 vs 123 Mrays/s) and AVX2
-/// (101 vs 74); at 64 they tie on AVX-512 (88 vs 86) and the BVH wins on AVX2
-/// (56 vs 42); at 128 the BVH wins on both (84 vs 50, 53 vs 26).
-inline constexpr std::size_t kBvhCrossover = 48;
+/// Measured (random-N, 1024x768, Lambert + shadows, one thread, median of 5,
+/// ms brute / BVH): AVX-512 7.4 / 12.6 at 64 spheres, 11.3 / 13.1 at 128,
+/// 16.7 / 14.1 at 192; AVX2 12.0 / 17.3 at 64, 20.5 / 18.1 at 128, 29.6 / 19.9
+/// at 192. The paths cross near 160 (AVX-512) and 110 (AVX2); 128 is one
+/// threshold for both, within 16% of the faster choice at any size.
+inline constexpr std::size_t kBvhCrossover = 128;
 
 /// Whether `accel` (Auto resolved by the sphere count) uses the BVH.
 inline bool uses_bvh(Accel accel, std::size_t sphere_count) {
