@@ -192,10 +192,9 @@ Status Scene::commit(unsigned build_threads) {
     return {StatusCode::OutOfMemory, "commit: out of memory building the BVH over " + std::to_string(n) + " spheres"};
   }
   try {
-    if (n > 0)
-      d.shadow_grids = detail::build_shadow_grids(n, d.cx.data(), d.cy.data(), d.cz.data(), d.radius.data(),
-                                                  d.lights.size(), d.light_x.data(), d.light_y.data(),
-                                                  d.light_z.data());
+    if (d.bvh)
+      d.shadow_grids = detail::build_shadow_grids(d.bvh->spheres, d.lights.size(), d.light_x.data(),
+                                                  d.light_y.data(), d.light_z.data());
   } catch (const std::bad_alloc&) {
     d.bvh.reset();
     return {StatusCode::OutOfMemory, "commit: out of memory building the shadow grids over " + std::to_string(n) + " spheres"};

@@ -131,20 +131,23 @@ TEST(ShadowGrid, EverySphereIsListedWhereItsCentreProjects) {
   const tools::SceneDesc desc = with_lights(tools::random_scene(5000, 9), kLights);
   const Scene scene = scene_of(desc);
   const detail::SceneData& d = scene.data();
+  ASSERT_NE(d.bvh, nullptr);
+  const detail::BvhLeafSpheres& leaves = d.bvh->spheres;
   ASSERT_EQ(d.shadow_grids.size(), kLights.size());
   for (const detail::ShadowGrid& g : d.shadow_grids) {
-    std::vector<bool> big(desc.spheres.size(), false);
+    // Lists hold leaf positions; each leaf sphere is listed once in its centre's cell or in the big list.
+    std::vector<bool> big(leaves.count, false);
     for (std::size_t j = 0; j < g.big_count; ++j) big[std::size_t(g.big[j])] = true;
-    for (std::size_t i = 0; i < desc.spheres.size(); ++i) {
-      if (big[i]) continue;
-      const double x = d.cx[i], y = d.cy[i], z = d.cz[i];
+    for (std::size_t j = 0; j < leaves.count; ++j) {
+      if (big[j]) continue;
+      const double x = leaves.cx[j], y = leaves.cy[j], z = leaves.cz[j];
       const double cu = std::floor((x * g.e1[0] + y * g.e1[1] + z * g.e1[2] - g.u0) * g.inv_cell);
       const double cv = std::floor((x * g.e2[0] + y * g.e2[1] + z * g.e2[2] - g.v0) * g.inv_cell);
-      ASSERT_TRUE(cu >= 0 && cv >= 0 && cu < g.nu && cv < g.nv) << "sphere " << i << " projects outside the grid";
+      ASSERT_TRUE(cu >= 0 && cv >= 0 && cu < g.nu && cv < g.nv) << "sphere " << leaves.id[j] << " projects outside the grid";
       const std::size_t cell = std::size_t(cv) * g.nu + std::size_t(cu);
-      bool listed = false;
-      for (uint32_t k = g.cell_start[cell]; k < g.cell_start[cell + 1]; ++k) listed = listed || g.ids[k] == int32_t(i);
-      EXPECT_TRUE(listed) << "sphere " << i << " is missing from its own cell";
+      int listed = 0;
+      for (uint32_t k = g.cell_start[cell]; k < g.cell_start[cell + 1]; ++k) listed += g.ids[k] == int32_t(j);
+      EXPECT_EQ(listed, 1) << "sphere " << leaves.id[j] << " in its own cell";
     }
   }
 }

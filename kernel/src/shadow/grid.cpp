@@ -1,7 +1,8 @@
 // Builds the shadow grids (grid.hpp): project every sphere along the light,
 // widen its disc by the margin, and list it in every cell the disc's square
 // touches (or in the big list when that is many cells). Two passes (count,
-// fill), spheres in index order, so the grid depends only on the scene.
+// fill), spheres in leaf order, so the grid depends only on the scene (the
+// BVH is the same for any thread count).
 #include "grid.hpp"
 
 #include <algorithm>
@@ -21,9 +22,10 @@ struct Projected {
   double u, v, r;  ///< centre in the plane, widened radius
 };
 
-ShadowGrid build_one(std::size_t count, const float* cx, const float* cy, const float* cz,
-                     const float* radius, const float to_light[3], const double box_lo[3],
+ShadowGrid build_one(const BvhLeafSpheres& leaves, const float to_light[3], const double box_lo[3],
                      const double box_hi[3]) {
+  const std::size_t count = leaves.count;
+  const float *cx = leaves.cx.data(), *cy = leaves.cy.data(), *cz = leaves.cz.data(), *radius = leaves.radius.data();
   ShadowGrid g;
   for (int k = 0; k < 3; ++k) g.dir[k] = to_light[k];
   // Basis across the light, in double.
@@ -112,11 +114,12 @@ ShadowGrid build_one(std::size_t count, const float* cx, const float* cy, const 
 
 }  // namespace
 
-std::vector<ShadowGrid> build_shadow_grids(std::size_t count, const float* cx, const float* cy,
-                                           const float* cz, const float* radius, std::size_t light_count,
+std::vector<ShadowGrid> build_shadow_grids(const BvhLeafSpheres& leaves, std::size_t light_count,
                                            const float* light_x, const float* light_y, const float* light_z) {
   std::vector<ShadowGrid> grids;
+  const std::size_t count = leaves.count;
   if (count == 0) return grids;
+  const float *cx = leaves.cx.data(), *cy = leaves.cy.data(), *cz = leaves.cz.data(), *radius = leaves.radius.data();
   // The spheres' box, widened by 2^-10 of its size (origins just off a surface stay inside).
   double lo[3], hi[3];
   const float* c[3] = {cx, cy, cz};
@@ -132,7 +135,7 @@ std::vector<ShadowGrid> build_shadow_grids(std::size_t count, const float* cx, c
   grids.reserve(light_count);
   for (std::size_t l = 0; l < light_count; ++l) {
     const float to_light[3] = {light_x[l], light_y[l], light_z[l]};
-    grids.push_back(build_one(count, cx, cy, cz, radius, to_light, lo, hi));
+    grids.push_back(build_one(leaves, to_light, lo, hi));
   }
   return grids;
 }

@@ -15,6 +15,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "../bvh/bvh.hpp"
+
 namespace raypack::detail {
 
 struct ShadowGrid {
@@ -38,7 +40,10 @@ struct ShadowGrid {
   /// assumes an origin within the box's diagonal of every centre.
   float box_lo[3] = {0.f, 0.f, 0.f}, box_hi[3] = {0.f, 0.f, 0.f};
   std::vector<uint32_t> cell_start;  ///< nu·nv + 1 offsets into ids
-  std::vector<int32_t> ids;          ///< sphere indices by cell, ascending in each cell
+  /// The spheres of each cell as positions in the BVH's leaf rows (Bvh::spheres),
+  /// ascending: neighbours in space are neighbours there, so a cell's
+  /// spheres share cache lines, which scene indices in random order would not.
+  std::vector<int32_t> ids;
   /// Spheres whose disc spans too many cells to list (a ground sphere): every ray tests them.
   std::vector<int32_t> big;
   std::size_t big_count = 0;
@@ -48,10 +53,10 @@ struct ShadowGrid {
   }
 };
 
-/// One grid per light (to-light directions light_x/y/z[l], unit) over
-/// spheres [0, count). Throws std::bad_alloc when memory runs out.
-std::vector<ShadowGrid> build_shadow_grids(std::size_t count, const float* cx, const float* cy,
-                                           const float* cz, const float* radius, std::size_t light_count,
+/// One grid per light (to-light directions light_x/y/z[l], unit) over the
+/// spheres of `leaves` (the BVH's leaf rows). Throws std::bad_alloc when
+/// memory runs out.
+std::vector<ShadowGrid> build_shadow_grids(const BvhLeafSpheres& leaves, std::size_t light_count,
                                            const float* light_x, const float* light_y, const float* light_z);
 
 }  // namespace raypack::detail

@@ -43,20 +43,23 @@ inline const detail::ShadowGrid* shadow_grid_for(const detail::SceneView& s, con
   }
 }
 
-/// Whether some sphere of ids[0, count) other than `skip` lies in [tmin, tmax) of one ray.
+/// Whether some sphere at leaf positions pos[0, count) other than scene
+/// sphere `skip` lies in [tmin, tmax) of one ray.
 template <class Method, class C>
-inline bool listed_occluded(const detail::SceneView& s, const int32_t* ids, std::size_t count,
+inline bool listed_occluded(const detail::BvhLeafSpheres& l, const int32_t* pos, std::size_t count,
                             const RayPacket<C>& ray, int32_t skip) {
   constexpr std::size_t CW = kWidth<C>;
   for (std::size_t k = 0; k < count; k += CW) {
-    // The ids as int32 bits in float lanes, the form gather() takes.
-    const C id = load<C>(reinterpret_cast<const float*>(ids + k));
+    // The positions as int32 bits in float lanes, the form gather() takes.
+    const C at = load<C>(reinterpret_cast<const float*>(pos + k));
+    const SphereLanes<C> sphere = {{gather(l.cx.data(), at), gather(l.cy.data(), at), gather(l.cz.data(), at)},
+                                   gather(l.radius.data(), at), gather(l.radius2.data(), at)};
     C t = ray.tmax;
-    MaskOf<C> m = Method::intersect(ray, gather_sphere(s, id), ray.tmax, t);
+    MaskOf<C> m = Method::intersect(ray, sphere, ray.tmax, t);
     m = m && first_lanes<C>(count - k);
     if (!any(m)) continue;
     for (uint32_t bits = mask_bits(m); bits != 0; bits &= bits - 1)
-      if (ids[k + unsigned(__builtin_ctz(bits))] != skip) return true;
+      if (l.id[std::size_t(pos[k + unsigned(__builtin_ctz(bits))])] != skip) return true;
   }
   return false;
 }
@@ -67,28 +70,48 @@ template <class Method, class Lane>
 inline MaskOf<Lane> grid_occluded(const detail::ShadowGrid& g, const detail::SceneView& s,
                                   const RayPacket<Lane>& r, const MaskOf<Lane>& live, int32_t skip) {
   using C = ChildLane<Lane>;  // candidates 8 at a time (cells hold a few)
+  const detail::BvhLeafSpheres& leaves = s.bvh->spheres;
   constexpr std::size_t W = kWidth<Lane>;
   alignas(64) float ox[W], oy[W], oz[W], dx[W], dy[W], dz[W], tmin[W], tmax[W], on[W], out[W];
   store(r.org.x, ox), store(r.org.y, oy), store(r.org.z, oz), store(r.tmin, tmin), store(r.tmax, tmax);
   store(r.dir.x, dx), store(r.dir.y, dy), store(r.dir.z, dz);
   store(select(live, Lane(1.f), Lane(0.f)), on);
+  // Each lane's cell (none: outside the grid's rectangle, where no listed
+  // disc can hold the point). The lanes then go in three rounds, each
+  // prefetching what the next reads (cell bounds, then the lists, then the
+  // spheres), so the cache misses of a packet's rays overlap instead of
+  // queueing: a million-sphere grid does not fit in cache.
+  constexpr std::size_t kNoCell = ~std::size_t(0);
+  std::size_t cell[W];
+  uint32_t first[W], last[W];
+  for (std::size_t l = 0; l < W; ++l) {
+    cell[l] = kNoCell, first[l] = last[l] = 0;
+    if (on[l] == 0.f) continue;
+    const double x = ox[l], y = oy[l], z = oz[l];
+    const double cu = std::floor((x * g.e1[0] + y * g.e1[1] + z * g.e1[2] - g.u0) * g.inv_cell);
+    const double cv = std::floor((x * g.e2[0] + y * g.e2[1] + z * g.e2[2] - g.v0) * g.inv_cell);
+    if (!(cu >= 0.0 && cv >= 0.0 && cu < double(g.nu) && cv < double(g.nv))) continue;
+    cell[l] = std::size_t(cv) * g.nu + std::size_t(cu);
+    __builtin_prefetch(g.cell_start.data() + cell[l]);
+  }
+  for (std::size_t l = 0; l < W; ++l) {
+    if (cell[l] == kNoCell) continue;
+    first[l] = g.cell_start[cell[l]], last[l] = g.cell_start[cell[l] + 1];
+    __builtin_prefetch(g.ids.data() + first[l]);
+  }
+  for (std::size_t l = 0; l < W; ++l) {
+    if (first[l] == last[l]) continue;
+    const std::size_t p = std::size_t(g.ids[first[l]]);
+    for (const std::vector<float>* row : {&leaves.cx, &leaves.cy, &leaves.cz, &leaves.radius, &leaves.radius2})
+      __builtin_prefetch(row->data() + p);
+  }
   for (std::size_t l = 0; l < W; ++l) {
     out[l] = 0.f;
     if (on[l] == 0.f) continue;
     // The ray's own direction (within kDirectionTolerance of the grid's), as brute force tests it.
     const RayPacket<C> ray = {{C(ox[l]), C(oy[l]), C(oz[l])}, {C(dx[l]), C(dy[l]), C(dz[l])}, C(tmin[l]), C(tmax[l])};
-    bool blocked = listed_occluded<Method>(s, g.big.data(), g.big_count, ray, skip);
-    if (!blocked) {
-      const double x = ox[l], y = oy[l], z = oz[l];
-      const double cu = std::floor((x * g.e1[0] + y * g.e1[1] + z * g.e1[2] - g.u0) * g.inv_cell);
-      const double cv = std::floor((x * g.e2[0] + y * g.e2[1] + z * g.e2[2] - g.v0) * g.inv_cell);
-      // Outside the grid's rectangle no listed disc can hold the point.
-      if (cu >= 0.0 && cv >= 0.0 && cu < double(g.nu) && cv < double(g.nv)) {
-        const std::size_t cell = std::size_t(cv) * g.nu + std::size_t(cu);
-        const uint32_t first = g.cell_start[cell];
-        blocked = listed_occluded<Method>(s, g.ids.data() + first, g.cell_start[cell + 1] - first, ray, skip);
-      }
-    }
+    const bool blocked = listed_occluded<Method>(leaves, g.big.data(), g.big_count, ray, skip) ||
+                         listed_occluded<Method>(leaves, g.ids.data() + first[l], last[l] - first[l], ray, skip);
     out[l] = blocked ? 1.f : 0.f;
   }
   return load<Lane>(out) != Lane(0.f);
