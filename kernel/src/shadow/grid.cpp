@@ -69,10 +69,15 @@ ShadowGrid build_one(const BvhLeafSpheres& leaves, const float to_light[3], cons
   g.nu = uint32_t(std::min(kMaxCellsPerAxis, std::floor(wu * g.inv_cell))) + 1;
   g.nv = uint32_t(std::min(kMaxCellsPerAxis, std::floor(wv * g.inv_cell))) + 1;
 
-  // The cells a disc's square covers, clamped to the grid (the query clamps the same way).
+  // The cells a disc's square covers. A coordinate's cell is clamped to the
+  // grid, then truncated (floor, for a value >= 0; no libm call): the same
+  // arithmetic as the query's grid_cell() in occluded.hpp, and monotone, so a
+  // point inside a disc lands in a cell the disc is listed in.
   auto cell_of = [&](double w, double w0, uint32_t n) {
-    const double c = std::floor((w - w0) * g.inv_cell);
-    return uint32_t(std::min(std::max(c, 0.0), double(n - 1)));
+    double c = (w - w0) * g.inv_cell;
+    c = c > 0.0 ? c : 0.0;
+    c = c < double(n - 1) ? c : double(n - 1);
+    return uint32_t(c);
   };
   struct Span {
     uint32_t u0, u1, v0, v1;

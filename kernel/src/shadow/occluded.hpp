@@ -43,6 +43,15 @@ inline const detail::ShadowGrid* shadow_grid_for(const detail::SceneView& s, con
   }
 }
 
+/// The cell of coordinate w along one grid axis: clamped, then truncated,
+/// exactly as grid.cpp lists the discs (so a point inside a disc finds it).
+inline uint32_t grid_cell(double w, double w0, double inv_cell, uint32_t n) {
+  double c = (w - w0) * inv_cell;
+  c = c > 0.0 ? c : 0.0;
+  c = c < double(n - 1) ? c : double(n - 1);
+  return uint32_t(c);
+}
+
 /// Whether some sphere at leaf positions pos[0, count) other than scene
 /// sphere `skip` lies in [tmin, tmax) of one ray.
 template <class Method, class C>
@@ -76,8 +85,9 @@ inline MaskOf<Lane> grid_occluded(const detail::ShadowGrid& g, const detail::Sce
   store(r.org.x, ox), store(r.org.y, oy), store(r.org.z, oz), store(r.tmin, tmin), store(r.tmax, tmax);
   store(r.dir.x, dx), store(r.dir.y, dy), store(r.dir.z, dz);
   store(select(live, Lane(1.f), Lane(0.f)), on);
-  // Each lane's cell (none: outside the grid's rectangle, where no listed
-  // disc can hold the point). The lanes then go in three rounds, each
+  // Each lane's cell (a point outside the grid's rectangle, where no listed
+  // disc can hold it, takes the nearest edge cell: a few needless tests,
+  // no wrong answer). The lanes then go in three rounds, each
   // prefetching what the next reads (cell bounds, then the lists, then the
   // spheres), so the cache misses of a packet's rays overlap instead of
   // queueing: a million-sphere grid does not fit in cache.
@@ -88,10 +98,8 @@ inline MaskOf<Lane> grid_occluded(const detail::ShadowGrid& g, const detail::Sce
     cell[l] = kNoCell, first[l] = last[l] = 0;
     if (on[l] == 0.f) continue;
     const double x = ox[l], y = oy[l], z = oz[l];
-    const double cu = std::floor((x * g.e1[0] + y * g.e1[1] + z * g.e1[2] - g.u0) * g.inv_cell);
-    const double cv = std::floor((x * g.e2[0] + y * g.e2[1] + z * g.e2[2] - g.v0) * g.inv_cell);
-    if (!(cu >= 0.0 && cv >= 0.0 && cu < double(g.nu) && cv < double(g.nv))) continue;
-    cell[l] = std::size_t(cv) * g.nu + std::size_t(cu);
+    cell[l] = std::size_t(grid_cell(x * g.e2[0] + y * g.e2[1] + z * g.e2[2], g.v0, g.inv_cell, g.nv)) * g.nu +
+              grid_cell(x * g.e1[0] + y * g.e1[1] + z * g.e1[2], g.u0, g.inv_cell, g.nu);
     __builtin_prefetch(g.cell_start.data() + cell[l]);
   }
   for (std::size_t l = 0; l < W; ++l) {
