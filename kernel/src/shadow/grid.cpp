@@ -52,7 +52,10 @@ ShadowGrid build_one(const BvhLeafSpheres& leaves, const float to_light[3], cons
     largest = std::max({largest, std::fabs(box_lo[k]), std::fabs(box_hi[k])});
   }
   const double margin = 2.0 * ShadowGrid::kRelativeMargin * diagonal + 0x1p-40 * largest + 1e-30;
-  for (int k = 0; k < 3; ++k) g.box_lo[k] = float(box_lo[k]), g.box_hi[k] = float(box_hi[k]);
+  // Clamped to the float range first (a double past it has no float value).
+  const double top = std::numeric_limits<float>::max();
+  for (int k = 0; k < 3; ++k)
+    g.box_lo[k] = float(std::max(-top, box_lo[k])), g.box_hi[k] = float(std::min(top, box_hi[k]));
 
   std::vector<Projected> p(count);
   double umin = std::numeric_limits<double>::infinity(), vmin = umin, umax = -umin, vmax = -umin;
@@ -91,14 +94,23 @@ ShadowGrid build_one(const BvhLeafSpheres& leaves, const float to_light[3], cons
   };
   const std::size_t cells = std::size_t(g.nu) * g.nv;
   g.cell_start.assign(cells + 1, 0);
+  uint64_t listed = 0;
   for (std::size_t i = 0; i < count; ++i) {
     const Span s = span(p[i]);
     if (is_big(s)) {
       ++g.big_count;
       continue;
     }
+    listed += uint64_t(s.u1 - s.u0 + 1) * uint64_t(s.v1 - s.v0 + 1);
     for (uint32_t v = s.v0; v <= s.v1; ++v)
       for (uint32_t u = s.u0; u <= s.u1; ++u) ++g.cell_start[std::size_t(v) * g.nu + u + 1];
+  }
+  if (listed + ShadowGrid::kPad > std::numeric_limits<uint32_t>::max()) {
+    // More listings than 32-bit offsets hold (tens of millions of spheres
+    // spanning many cells): no grid; the BVH serves this light's rays.
+    ShadowGrid none;
+    for (int k = 0; k < 3; ++k) none.dir[k] = to_light[k];
+    return none;
   }
   for (std::size_t c = 0; c < cells; ++c) g.cell_start[c + 1] += g.cell_start[c];
   g.ids.assign(g.cell_start[cells] + ShadowGrid::kPad, 0);

@@ -28,14 +28,15 @@ struct ShadowGrid {
   /// larger margin (naive, geometric) do not use the grids.
   static constexpr double kRelativeMargin = 1.0 / 65536.0;
   /// Rays within this of the light's unit vector, per component, use its
-  /// grid: over an origin-to-centre distance d they stray at most
-  /// sqrt(3)·2^-20·d across it, which the doubled margin covers.
+  /// grid: up to a hit at distance t they stray at most sqrt(3)·2^-20·t
+  /// across it (t <= the box's diagonal plus a radius), which the doubled
+  /// margin covers.
   static constexpr float kDirectionTolerance = 1.f / 1048576.f;
 
   float dir[3] = {0.f, 0.f, 0.f};  ///< the light's to-light direction (unit)
   double e1[3] = {0, 0, 0}, e2[3] = {0, 0, 0};  ///< orthonormal basis of the plane across dir
-  double u0 = 0, v0 = 0, inv_cell = 0;          ///< cell (u, v): floor((u - u0)·inv_cell), ...
-  uint32_t nu = 0, nv = 0;                      ///< cells per axis (0: no sphere in cells)
+  double u0 = 0, v0 = 0, inv_cell = 0;  ///< cell of u: (u - u0)·inv_cell clamped to [0, nu - 1], truncated; v alike
+  uint32_t nu = 0, nv = 0;              ///< cells per axis; 0: no grid (too many listings), the BVH serves the light
   /// Origins outside this box (the spheres' box) are not served: the margin
   /// assumes an origin within the box's diagonal of every centre.
   float box_lo[3] = {0.f, 0.f, 0.f}, box_hi[3] = {0.f, 0.f, 0.f};

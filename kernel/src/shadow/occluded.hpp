@@ -1,8 +1,8 @@
 // Any-hit of shadow packets through a shadow grid (grid.hpp): each ray looks
 // up its cell and runs the method's exact test on that cell's spheres and the
 // big ones, 8 spheres at a time. The grid lists every sphere whose disc the
-// ray's point could fall in (margins as the BVH's), so the answer is the
-// brute-force answer.
+// ray's point could fall in (discs widened by twice the BVH's margin), so the
+// answer is the brute-force answer.
 #pragma once
 
 #include <cmath>
@@ -26,6 +26,7 @@ inline const detail::ShadowGrid* shadow_grid_for(const detail::SceneView& s, con
   } else {
     for (std::size_t l = 0; l < s.shadow_grid_count; ++l) {
       const detail::ShadowGrid& g = s.shadow_grids[l];
+      if (g.nu == 0) continue;  // not built: too many listings for 32-bit offsets
       // Within kDirectionTolerance per component (NaN never is): the stream
       // API renormalises directions, which can move the light's vector an ulp.
       using xsimd::abs;
