@@ -26,6 +26,7 @@ void add_context(const std::string& suite_name) {
   const bool resolved = raypack::resolve_isa(Isa::Auto, &chosen).ok();
   benchmark::AddCustomContext("raypack_version", raypack::version());
   benchmark::AddCustomContext("cpu_model", raypack::cpu_name());
+  benchmark::AddCustomContext("bvh_crossover", std::to_string(raypack::bvh_crossover()));
   benchmark::AddCustomContext("isa_best", raypack::isa_name(raypack::best_isa()));
   benchmark::AddCustomContext("isa_auto", resolved ? raypack::isa_name(chosen) : "unresolved (bad RAYPACK_ISA)");
   std::string paths;

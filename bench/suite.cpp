@@ -20,10 +20,13 @@ SuiteConfig make_suite(SuiteSize size) {
     c.build_scenes = {"random-65536", "random-1048576"};
     c.max_frame_seconds = 3.0;
   } else {
-    // 65,536 and 1,048,576 spheres run through the BVH (raypack's and Embree's);
+    // 65,536 spheres and more run through the BVH (raypack's and Embree's);
     // brute force is O(spheres) and is marked "needs BVH" where it does not fit.
-    c.render_scenes = {"random-1",    "random-8",     "random-64",      "random-256", "random-512",
-                       "random-4096", "random-65536", "random-1048576", "points-512", "default"};
+    // Ten million spheres (render only): the build alone takes seconds, so
+    // only the full suite runs it.
+    c.render_scenes = {"random-1",       "random-8",        "random-64",  "random-256",
+                       "random-512",     "random-4096",     "random-65536", "random-1048576",
+                       "random-10000000", "points-512",     "default"};
     c.method_scenes = {"random-64", "random-256", "points-512", "default"};
     c.stream_scenes = {"random-1",   "random-8",    "random-64",   "random-256",
                        "random-512", "random-4096", "random-65536"};

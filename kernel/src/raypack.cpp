@@ -3,6 +3,8 @@
 
 #include <xsimd/config/xsimd_config.hpp>
 
+#include "bvh/bvh.hpp"
+
 namespace raypack {
 
 const char* method_name(Method method) {
@@ -49,5 +51,7 @@ const char* version() { return RAYPACK_VERSION; }
 const char* xsimd_version() {
   return RAYPACK_STR(XSIMD_VERSION_MAJOR) "." RAYPACK_STR(XSIMD_VERSION_MINOR) "." RAYPACK_STR(XSIMD_VERSION_PATCH);
 }
+
+std::size_t bvh_crossover() { return detail::kBvhCrossover; }
 
 }  // namespace raypack

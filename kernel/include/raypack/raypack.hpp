@@ -198,6 +198,10 @@ unsigned isa_width(Isa isa);
 /// The CPU's brand string (CPUID), e.g. for benchmark context.
 std::string cpu_name();
 
+/// Accel::Auto uses the BVH for scenes with more spheres than this (measured
+/// crossover of brute force and the BVH; see the README).
+std::size_t bvh_crossover();
+
 const char* version();
 const char* xsimd_version();
 
