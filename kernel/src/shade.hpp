@@ -24,7 +24,7 @@ constexpr float rounding_gamma(int n) {
 /// on N: far enough that the sphere cannot shadow itself, and only as far as
 /// the numbers require, so thin gaps between spheres stay open.
 template <class Lane>
-inline Vec3<Lane> occlusion_origin(const SphereLanes<Lane>& s, const Vec3<Lane>& n) {
+RAYPACK_HOT_INLINE Vec3<Lane> occlusion_origin(const SphereLanes<Lane>& s, const Vec3<Lane>& n) {
   using xsimd::abs;
   const Vec3<Lane> on_sphere = n * s.radius;
   const Vec3<Lane> p = s.center + on_sphere;
