@@ -438,7 +438,6 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
   BvhLeafSpheres& leaves = bvh->spheres;
   leaves.count = leaves.id.size();
   const std::size_t padded = leaves.count + BvhLeafSpheres::kPad;
-  leaves.id.reserve(padded);
   leaves.id.resize(padded, leaves.id.back());
   const float* source[5] = {cx, cy, cz, radius, radius2};
   std::vector<float>* rows[5] = {&leaves.cx, &leaves.cy, &leaves.cz, &leaves.radius, &leaves.radius2};

@@ -43,18 +43,11 @@ struct StableMethod {
     return exact(r, s, f, b, f2, tmax, t);
   }
 
-  /// The exact test alone, for callers that already ran a conservative filter
-  /// (intersect_nearest_shared_origin). No fused operations, so every path
+  /// The exact test alone, for rays sharing one origin whose caller already
+  /// ran a conservative filter (intersect_nearest_shared_origin), from
+  /// f = o - c and |f|² computed once per sphere with the same float
+  /// operations (SharedOriginSpheres). No fused operations, so every path
   /// agrees bit for bit.
-  template <class Lane>
-  static MaskOf<Lane> intersect_exact(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
-                                      const Lane& tmax, Lane& t) {
-    const Vec3<Lane> f = r.org - s.center;
-    return exact(r, s, f, dot(f, r.dir), dot(f, f), tmax, t);
-  }
-
-  /// The same, for rays sharing one origin, from f = o - c and |f|² computed
-  /// once per sphere with the same float operations (SharedOriginSpheres).
   template <class Lane>
   static MaskOf<Lane> intersect_exact(const RayPacket<Lane>& r, const SphereLanes<Lane>& s, const Vec3<Lane>& f,
                                       const Lane& f2, const Lane& tmax, Lane& t) {

@@ -61,7 +61,7 @@ ShadowGrid build_one(const BvhLeafSpheres& leaves, const float to_light[3], cons
   double umin = std::numeric_limits<double>::infinity(), vmin = umin, umax = -umin, vmax = -umin;
   for (std::size_t i = 0; i < count; ++i) {
     const double x = cx[i], y = cy[i], z = cz[i];
-    p[i] = {x * e1[0] + y * e1[1] + z * e1[2], x * e2[0] + y * e2[1] + z * e2[2], double(radius[i]) + margin};
+    p[i] = {shadow_grid_project(e1, x, y, z), shadow_grid_project(e2, x, y, z), double(radius[i]) + margin};
     umin = std::min(umin, p[i].u - p[i].r), umax = std::max(umax, p[i].u + p[i].r);
     vmin = std::min(vmin, p[i].v - p[i].r), vmax = std::max(vmax, p[i].v + p[i].r);
   }
@@ -72,22 +72,16 @@ ShadowGrid build_one(const BvhLeafSpheres& leaves, const float to_light[3], cons
   g.nu = uint32_t(std::min(kMaxCellsPerAxis, std::floor(wu * g.inv_cell))) + 1;
   g.nv = uint32_t(std::min(kMaxCellsPerAxis, std::floor(wv * g.inv_cell))) + 1;
 
-  // The cells a disc's square covers. A coordinate's cell is clamped to the
-  // grid, then truncated (floor, for a value >= 0; no libm call): the same
-  // arithmetic as the query's grid_cell() in occluded.hpp, and monotone, so a
-  // point inside a disc lands in a cell the disc is listed in.
-  auto cell_of = [&](double w, double w0, uint32_t n) {
-    double c = (w - w0) * g.inv_cell;
-    c = c > 0.0 ? c : 0.0;
-    c = c < double(n - 1) ? c : double(n - 1);
-    return uint32_t(c);
-  };
+  // The cells a disc's square covers, by the query's own cell function
+  // (monotone), so a point inside a disc lands in a cell the disc is listed in.
   struct Span {
     uint32_t u0, u1, v0, v1;
   };
   auto span = [&](const Projected& q) {
-    return Span{cell_of(q.u - q.r, g.u0, g.nu), cell_of(q.u + q.r, g.u0, g.nu), cell_of(q.v - q.r, g.v0, g.nv),
-                cell_of(q.v + q.r, g.v0, g.nv)};
+    return Span{shadow_grid_cell(q.u - q.r, g.u0, g.inv_cell, g.nu),
+                shadow_grid_cell(q.u + q.r, g.u0, g.inv_cell, g.nu),
+                shadow_grid_cell(q.v - q.r, g.v0, g.inv_cell, g.nv),
+                shadow_grid_cell(q.v + q.r, g.v0, g.inv_cell, g.nv)};
   };
   auto is_big = [](const Span& s) {
     return uint64_t(s.u1 - s.u0 + 1) * uint64_t(s.v1 - s.v0 + 1) > kMaxCellsPerSphere;
@@ -107,10 +101,8 @@ ShadowGrid build_one(const BvhLeafSpheres& leaves, const float to_light[3], cons
   }
   if (listed + ShadowGrid::kPad > std::numeric_limits<uint32_t>::max()) {
     // More listings than 32-bit offsets hold (tens of millions of spheres
-    // spanning many cells): no grid; the BVH serves this light's rays.
-    ShadowGrid none;
-    for (int k = 0; k < 3; ++k) none.dir[k] = to_light[k];
-    return none;
+    // spanning many cells): no grid (nu = 0); the BVH serves this light's rays.
+    return ShadowGrid{};
   }
   for (std::size_t c = 0; c < cells; ++c) g.cell_start[c + 1] += g.cell_start[c];
   g.ids.assign(g.cell_start[cells] + ShadowGrid::kPad, 0);

@@ -54,6 +54,26 @@ struct ShadowGrid {
   }
 };
 
+// The projection and the cell of a coordinate, shared by the build and the
+// query (whose agreement is what makes a point inside a disc find it).
+// Internal linkage (static): every unit, baseline or ISA, gets its own copy,
+// so the linker cannot hand an AVX-compiled one to the scalar path.
+
+/// Coordinate of point (x, y, z) along the grid axis e.
+static inline double shadow_grid_project(const double e[3], double x, double y, double z) {
+  return x * e[0] + y * e[1] + z * e[2];
+}
+
+/// The cell of coordinate w along an axis starting at w0 with n cells:
+/// clamped to the grid, then truncated (floor, for a value >= 0, without a
+/// libm call); monotone in w.
+static inline uint32_t shadow_grid_cell(double w, double w0, double inv_cell, uint32_t n) {
+  double c = (w - w0) * inv_cell;
+  c = c > 0.0 ? c : 0.0;
+  c = c < double(n - 1) ? c : double(n - 1);
+  return uint32_t(c);
+}
+
 /// One grid per light (to-light directions light_x/y/z[l], unit) over the
 /// spheres of `leaves` (the BVH's leaf rows). Throws std::bad_alloc when
 /// memory runs out.

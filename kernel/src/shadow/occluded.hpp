@@ -5,8 +5,6 @@
 // answer is the brute-force answer.
 #pragma once
 
-#include <cmath>
-
 #include "../bvh/interval.hpp"
 #include "../bvh/margin.hpp"
 #include "../bvh/single.hpp"
@@ -42,15 +40,6 @@ inline const detail::ShadowGrid* shadow_grid_for(const detail::SceneView& s, con
     }
     return nullptr;
   }
-}
-
-/// The cell of coordinate w along one grid axis: clamped, then truncated,
-/// exactly as grid.cpp lists the discs (so a point inside a disc finds it).
-inline uint32_t grid_cell(double w, double w0, double inv_cell, uint32_t n) {
-  double c = (w - w0) * inv_cell;
-  c = c > 0.0 ? c : 0.0;
-  c = c < double(n - 1) ? c : double(n - 1);
-  return uint32_t(c);
 }
 
 /// Whether some sphere at leaf positions pos[0, count) other than scene
@@ -92,19 +81,19 @@ inline MaskOf<Lane> grid_occluded(const detail::ShadowGrid& g, const detail::Sce
   // prefetching what the next reads (cell bounds, then the lists, then the
   // spheres), so the cache misses of a packet's rays overlap instead of
   // queueing: a million-sphere grid does not fit in cache.
-  constexpr std::size_t kNoCell = ~std::size_t(0);
   std::size_t cell[W];
   uint32_t first[W], last[W];
   for (std::size_t l = 0; l < W; ++l) {
-    cell[l] = kNoCell, first[l] = last[l] = 0;
+    first[l] = last[l] = 0;
     if (on[l] == 0.f) continue;
     const double x = ox[l], y = oy[l], z = oz[l];
-    cell[l] = std::size_t(grid_cell(x * g.e2[0] + y * g.e2[1] + z * g.e2[2], g.v0, g.inv_cell, g.nv)) * g.nu +
-              grid_cell(x * g.e1[0] + y * g.e1[1] + z * g.e1[2], g.u0, g.inv_cell, g.nu);
+    const uint32_t cu = detail::shadow_grid_cell(detail::shadow_grid_project(g.e1, x, y, z), g.u0, g.inv_cell, g.nu);
+    const uint32_t cv = detail::shadow_grid_cell(detail::shadow_grid_project(g.e2, x, y, z), g.v0, g.inv_cell, g.nv);
+    cell[l] = std::size_t(cv) * g.nu + cu;
     __builtin_prefetch(g.cell_start.data() + cell[l]);
   }
   for (std::size_t l = 0; l < W; ++l) {
-    if (cell[l] == kNoCell) continue;
+    if (on[l] == 0.f) continue;
     first[l] = g.cell_start[cell[l]], last[l] = g.cell_start[cell[l] + 1];
     __builtin_prefetch(g.ids.data() + first[l]);
   }
