@@ -12,20 +12,6 @@
 namespace raypack {
 namespace detail {
 
-template <class T>
-T* AlignedAllocator<T>::allocate(std::size_t n) {
-  if (n > SIZE_MAX / sizeof(T) - 64) throw std::bad_alloc();
-  std::size_t bytes = (n * sizeof(T) + 63) / 64 * 64;
-  void* p = std::aligned_alloc(64, bytes == 0 ? 64 : bytes);
-  if (p == nullptr) throw std::bad_alloc();
-  return static_cast<T*>(p);
-}
-template <class T>
-void AlignedAllocator<T>::deallocate(T* p, std::size_t) noexcept {
-  std::free(p);
-}
-template struct AlignedAllocator<float>;
-
 SceneView view_of(const SceneData& d, Accel accel) {
   const Bvh* bvh = d.bvh && uses_bvh(accel, d.sphere_count) ? d.bvh.get() : nullptr;
   return SceneView{d.sphere_count, d.padded_count, d.cx.data(), d.cy.data(), d.cz.data(),
@@ -75,20 +61,25 @@ Status Scene::add_spheres(std::size_t count, const float* cx, const float* cy, c
   const std::size_t first = data_->spheres.size();
   // Check everything before adding anything: a failed call leaves the scene as it was.
   for (std::size_t i = 0; i < count; ++i) {
-    const std::string where = "sphere " + std::to_string(first + i) + ": ";
+    // The message is only built for the sphere that fails.
+    auto where = [&] { return "sphere " + std::to_string(first + i) + ": "; };
     for (int k = 0; k < 3; ++k)
       if (!std::isfinite(arrays[k][i]))
-        return invalid(where + names[k] + " is " + describe(arrays[k][i]) + " (must be finite)");
+        return invalid(where() + names[k] + " is " + describe(arrays[k][i]) + " (must be finite)");
     // r² must be a normal float, or the kernels' r² underflows to 0 or overflows.
     if (!(radius[i] >= kMinRadius && radius[i] <= kMaxRadius))
-      return invalid(where + "radius is " + describe(radius[i]) + " (must be in [1e-18, 1e18])");
+      return invalid(where() + "radius is " + describe(radius[i]) + " (must be in [1e-18, 1e18])");
     for (int k = 0; k < 3; ++k)
       if (albedo[k] != nullptr && (!std::isfinite(albedo[k][i]) || albedo[k][i] < 0.f))
-        return invalid(where + "albedo[" + std::to_string(k) + "] is " + describe(albedo[k][i]) +
+        return invalid(where() + "albedo[" + std::to_string(k) + "] is " + describe(albedo[k][i]) +
                        " (must be finite and >= 0)");
   }
-  // push_back grows geometrically: adding spheres one call at a time stays linear.
   try {
+    // Room for the whole call at once, still growing geometrically: adding
+    // spheres one call at a time stays linear.
+    auto& spheres = data_->spheres;
+    if (count > spheres.max_size() - first) throw std::bad_alloc();
+    if (spheres.capacity() - first < count) spheres.reserve(std::max(first + count, 2 * spheres.capacity()));
     for (std::size_t i = 0; i < count; ++i) {
       Sphere s;
       s.center[0] = cx[i];

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bvh/bvh.hpp"
+#include "memory.hpp"
 #include "shadow/grid.hpp"
 #include "raypack/raypack.hpp"
 
@@ -18,25 +19,9 @@ namespace raypack::detail {
 /// needs no tail loop.
 inline constexpr std::size_t kSpherePadding = 16;
 
-/// A float vector whose data is 64-byte aligned (one cache line, one zmm).
-template <class T>
-struct AlignedAllocator {
-  using value_type = T;
-  AlignedAllocator() = default;
-  template <class U>
-  AlignedAllocator(const AlignedAllocator<U>&) {}
-  T* allocate(std::size_t n);
-  void deallocate(T* p, std::size_t) noexcept;
-  template <class U>
-  bool operator==(const AlignedAllocator<U>&) const { return true; }
-  template <class U>
-  bool operator!=(const AlignedAllocator<U>&) const { return false; }
-};
-using FloatArray = std::vector<float, AlignedAllocator<float>>;
-
 struct SceneData {
   // What callers added, kept until commit.
-  std::vector<Sphere> spheres;
+  BigVector<Sphere> spheres;
   std::vector<DistantLight> lights;
   float background[3] = {0.f, 0.f, 0.f};
   bool committed = false;

@@ -38,6 +38,11 @@ struct Prim {
   float pad;
   /// Twice the box centre (lo + hi): binning only needs an order.
   float centroid2(int axis) const { return lo[axis] + hi[axis]; }
+  /// The corners as SSE rows (x, y, z, 0). Lane 3 of `lo` is cleared: the
+  /// id's bits read as a float are a denormal, and arithmetic on denormals
+  /// is slow (it made the whole build a third slower).
+  __m128 lo4() const { return _mm_and_ps(_mm_loadu_ps(lo), _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0))); }
+  __m128 hi4() const { return _mm_loadu_ps(hi); }
 };
 
 struct Box {
@@ -64,18 +69,70 @@ struct Range {
   uint32_t size() const { return end - begin; }
 };
 
-/// How a range splits: bins [0, bin) of `axis` go left. axis < 0: no split found.
+/// How a range splits: bins [0, bin) of `axis` go left, or with bins == 0 the
+/// first `bin` spheres in centroid order; bin < 0 is an object median.
+/// axis < 0: no split found.
 struct Split {
   int axis = -1;
   int bin = 0;
   double cost = std::numeric_limits<double>::infinity();  ///< relative to the range's area
-  int bins = kBins;  ///< how many bins the range was cut into
+  int bins = kBins;  ///< how many bins the range was cut into (0: sorted, exact)
+};
+
+/// Ranges this small are split exactly (every cut between the spheres sorted
+/// by centroid) rather than binned: cheaper than a bin sweep, and never worse.
+constexpr uint32_t kExactSplit = 8;
+
+/// Half surface areas in float for the SAH sweeps, scaled by one factor per
+/// range (only ratios of areas within a range matter): extents are halved
+/// before they are scaled, so no box of finite floats overflows.
+class AreaScale {
+ public:
+  explicit AreaScale(const Box& box) {
+    float widest = 0.f;
+    for (int k = 0; k < 3; ++k) widest = std::max(widest, box.hi[k] * 0.5f - box.lo[k] * 0.5f);
+    const float inv = widest > 0.f ? 1.f / widest : 1.f;
+    half_ = _mm_setr_ps(0.5f, 0.5f, 0.5f, 0.f);  // lane 3 (a prim's id bits) drops out
+    inv_ = _mm_setr_ps(inv, inv, inv, 0.f);
+  }
+  float half_area(__m128 lo, __m128 hi) const {
+    const __m128 d = _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(hi, half_), _mm_mul_ps(lo, half_)), inv_);
+    const __m128 p = _mm_mul_ps(d, _mm_shuffle_ps(d, d, _MM_SHUFFLE(3, 0, 2, 1)));  // xy, yz, zx, 0
+    const __m128 s = _mm_add_ss(p, _mm_shuffle_ps(p, p, _MM_SHUFFLE(3, 3, 3, 1)));
+    return _mm_cvtss_f32(_mm_add_ss(s, _mm_movehl_ps(p, p)));
+  }
+  float half_area(const Box& b) const {
+    return half_area(_mm_setr_ps(b.lo[0], b.lo[1], b.lo[2], 0.f), _mm_setr_ps(b.hi[0], b.hi[1], b.hi[2], 0.f));
+  }
+
+ private:
+  __m128 half_, inv_;
+};
+
+/// Bounds being grown: the box and the box of doubled centroids, as SSE rows.
+struct Bounds {
+  __m128 lo = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  __m128 hi = _mm_sub_ps(_mm_setzero_ps(), _mm_set1_ps(std::numeric_limits<float>::infinity()));
+  __m128 clo = lo, chi = hi;
+  void grow(__m128 plo, __m128 phi) {
+    const __m128 c = _mm_add_ps(plo, phi);  // the same sum centroid2() makes
+    lo = _mm_min_ps(lo, plo), hi = _mm_max_ps(hi, phi);
+    clo = _mm_min_ps(clo, c), chi = _mm_max_ps(chi, c);
+  }
+  void store(Range& r) const {
+    alignas(16) float v[4][4];
+    _mm_store_ps(v[0], lo), _mm_store_ps(v[1], hi), _mm_store_ps(v[2], clo), _mm_store_ps(v[3], chi);
+    for (int k = 0; k < 3; ++k) {
+      r.box.lo[k] = v[0][k], r.box.hi[k] = v[1][k];
+      r.centroids.lo[k] = v[2][k], r.centroids.hi[k] = v[3][k];
+    }
+  }
 };
 
 class Builder {
  public:
   /// `spheres` = {cx, cy, cz, radius}: only read to recognise exact duplicates.
-  Builder(std::vector<Prim>& prims, Bvh& bvh, const float* const* spheres)
+  Builder(BigVector<Prim>& prims, Bvh& bvh, const float* const* spheres)
       : prims_(prims), bvh_(bvh), spheres_(spheres) {}
 
   Range whole() const {
@@ -106,24 +163,15 @@ class Builder {
   uint32_t splice(const Bvh& sub);
 
   void bounds(Range& r) const {
-    const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
-    const __m128 ninf = _mm_sub_ps(_mm_setzero_ps(), inf);
-    __m128 lo = inf, hi = ninf, clo = inf, chi = ninf;
-    for (uint32_t i = r.begin; i < r.end; ++i) {
-      const __m128 plo = _mm_loadu_ps(prims_[i].lo), phi = _mm_loadu_ps(prims_[i].hi);
-      const __m128 c = _mm_add_ps(plo, phi);  // the same sum centroid2() makes
-      lo = _mm_min_ps(lo, plo), hi = _mm_max_ps(hi, phi);
-      clo = _mm_min_ps(clo, c), chi = _mm_max_ps(chi, c);
-    }
-    alignas(16) float v[4][4];
-    _mm_store_ps(v[0], lo), _mm_store_ps(v[1], hi), _mm_store_ps(v[2], clo), _mm_store_ps(v[3], chi);
-    for (int k = 0; k < 3; ++k) {
-      r.box.lo[k] = v[0][k], r.box.hi[k] = v[1][k];
-      r.centroids.lo[k] = v[2][k], r.centroids.hi[k] = v[3][k];
-    }
+    Bounds b;
+    for (uint32_t i = r.begin; i < r.end; ++i) b.grow(prims_[i].lo4(), prims_[i].hi4());
+    b.store(r);
   }
+  /// Orders a small range by doubled centroid on `axis`, ties by scene index.
+  void sort_small(const Range& r, int axis, uint32_t* order) const;
 
   Split find_split(const Range& r, std::size_t depth) const;
+  Split find_split_exact(const Range& r) const;
   void apply_split(const Range& r, const Split& s, Range& left, Range& right);
   Child make_child(const Range& range, std::size_t depth) {
     const Range r = drop_duplicates(range);
@@ -163,17 +211,53 @@ class Builder {
     return BvhRef::leaf(first, r.size());
   }
 
-  std::vector<Prim>& prims_;
+  BigVector<Prim>& prims_;
   Bvh& bvh_;
   const float* const* spheres_;
 };
 
-/// The bin of a scaled centroid coordinate: NaN and negatives go to 0, values
-/// past the last bin (infinity included) to bins - 1; matches the SSE binning.
-int bin_of(float v, int bins) {
-  v = v > 0.f ? v : 0.f;
-  const float top = float(bins - 1);
-  return int(v < top ? v : top);
+void Builder::sort_small(const Range& r, int axis, uint32_t* order) const {
+  const uint32_t n = r.size();
+  for (uint32_t i = 0; i < n; ++i) {
+    const Prim& p = prims_[r.begin + i];
+    const float c = p.centroid2(axis);
+    uint32_t j = i;
+    for (; j > 0; --j) {
+      const Prim& q = prims_[r.begin + order[j - 1]];
+      const float cq = q.centroid2(axis);
+      if (!(c < cq || (c == cq && p.id < q.id))) break;
+      order[j] = order[j - 1];
+    }
+    order[j] = i;
+  }
+}
+
+Split Builder::find_split_exact(const Range& r) const {
+  const uint32_t n = r.size();
+  const AreaScale area(r.box);
+  const float inv_area = 1.f / std::max(area.half_area(r.box), std::numeric_limits<float>::min());
+  Split best;
+  for (int k = 0; k < 3; ++k) {
+    if (r.centroids.lo[k] == r.centroids.hi[k]) continue;
+    uint32_t order[kExactSplit];
+    sort_small(r, k, order);
+    float right_cost[kExactSplit];
+    Bounds right;
+    for (uint32_t i = n - 1; i > 0; --i) {
+      const Prim& p = prims_[r.begin + order[i]];
+      right.grow(p.lo4(), p.hi4());
+      right_cost[i] = area.half_area(right.lo, right.hi) * float(n - i);
+    }
+    Bounds left;
+    for (uint32_t i = 1; i < n; ++i) {
+      const Prim& p = prims_[r.begin + order[i - 1]];
+      left.grow(p.lo4(), p.hi4());
+      const double cost = kTraversalCost + double((area.half_area(left.lo, left.hi) * float(i) + right_cost[i]) * inv_area);
+      if (cost < best.cost) best = Split{k, int(i), cost, 0};
+    }
+  }
+  if (best.axis < 0) best = Split{0, -1, kTraversalCost + double(n)};  // all centroids equal
+  return best;
 }
 
 Split Builder::find_split(const Range& r, std::size_t depth) const {
@@ -186,14 +270,16 @@ Split Builder::find_split(const Range& r, std::size_t depth) const {
       if (r.centroids.hi[k] - r.centroids.lo[k] > r.centroids.hi[axis] - r.centroids.lo[axis]) axis = k;
     return Split{axis, -1, kTraversalCost + double(r.size())};
   }
-  // Bins as SSE boxes (x, y, z, unused): the hot loop of the build. Small
-  // ranges get fewer bins, so the fixed cost of a split stays small.
-  const int nb = int(std::min<uint32_t>(kBins, std::max<uint32_t>(4, r.size())));
-  alignas(16) float bin_lo[3][kBins][4], bin_hi[3][kBins][4];
+  if (r.size() <= kExactSplit) return find_split_exact(r);
+  // Bins as SSE boxes (x, y, z, unused): the hot loop of the build. Ranges
+  // under kBins spheres get one bin per sphere.
+  const int nb = int(std::min<uint32_t>(kBins, r.size()));
+  __m128 bin_lo[3][kBins], bin_hi[3][kBins];
   uint32_t bin_count[3][kBins] = {};
   const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  const __m128 ninf = _mm_sub_ps(_mm_setzero_ps(), inf);
   for (int k = 0; k < 3; ++k)
-    for (int b = 0; b < nb; ++b) _mm_store_ps(bin_lo[k][b], inf), _mm_store_ps(bin_hi[k][b], _mm_sub_ps(_mm_setzero_ps(), inf));
+    for (int b = 0; b < nb; ++b) bin_lo[k][b] = inf, bin_hi[k][b] = ninf;
   float scale[3];
   for (int k = 0; k < 3; ++k) {
     const float extent = r.centroids.hi[k] - r.centroids.lo[k];
@@ -203,42 +289,38 @@ Split Builder::find_split(const Range& r, std::size_t depth) const {
   const __m128 cscale = _mm_setr_ps(scale[0], scale[1], scale[2], 0.f);
   const __m128 top = _mm_set1_ps(float(nb - 1));
   for (uint32_t i = r.begin; i < r.end; ++i) {
-    const __m128 lo = _mm_loadu_ps(prims_[i].lo), hi = _mm_loadu_ps(prims_[i].hi);
-    // Clamp in float before converting, exactly as bin_of() does: NaN and
+    const __m128 lo = prims_[i].lo4(), hi = prims_[i].hi4();
+    // Clamp in float before converting, exactly as apply_split() does: NaN and
     // negative go to bin 0, anything past the top (inf included) to nb - 1.
     const __m128 v = _mm_mul_ps(_mm_sub_ps(_mm_add_ps(lo, hi), cmin), cscale);
     const __m128i bin = _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(v, _mm_setzero_ps()), top));
     alignas(16) int32_t b[4];
     _mm_store_si128(reinterpret_cast<__m128i*>(b), bin);
     for (int k = 0; k < 3; ++k) {
-      _mm_store_ps(bin_lo[k][b[k]], _mm_min_ps(_mm_load_ps(bin_lo[k][b[k]]), lo));
-      _mm_store_ps(bin_hi[k][b[k]], _mm_max_ps(_mm_load_ps(bin_hi[k][b[k]]), hi));
+      bin_lo[k][b[k]] = _mm_min_ps(bin_lo[k][b[k]], lo);
+      bin_hi[k][b[k]] = _mm_max_ps(bin_hi[k][b[k]], hi);
       ++bin_count[k][b[k]];
     }
   }
-  auto bin_box = [&](int k, int b) {
-    Box box;
-    for (int j = 0; j < 3; ++j) box.lo[j] = bin_lo[k][b][j], box.hi[j] = bin_hi[k][b][j];
-    return box;
-  };
-  const double inv_area = 1.0 / std::max(r.box.half_area(), 1e-300);
+  const AreaScale area(r.box);
+  const float inv_area = 1.f / std::max(area.half_area(r.box), std::numeric_limits<float>::min());
   for (int k = 0; k < 3; ++k) {
     if (scale[k] == 0.f) continue;
-    double right_cost[kBins];
-    Box acc;
+    float right_cost[kBins];
+    __m128 acc_lo = inf, acc_hi = ninf;
     uint32_t n = 0;
     for (int b = nb - 1; b > 0; --b) {
-      acc.grow(bin_box(k, b));
+      acc_lo = _mm_min_ps(acc_lo, bin_lo[k][b]), acc_hi = _mm_max_ps(acc_hi, bin_hi[k][b]);
       n += bin_count[k][b];
-      right_cost[b] = n == 0 ? 0.0 : acc.half_area() * n;
+      right_cost[b] = n == 0 ? 0.f : area.half_area(acc_lo, acc_hi) * float(n);
     }
-    Box left;
+    acc_lo = inf, acc_hi = ninf;
     uint32_t nl = 0;
     for (int b = 1; b < nb; ++b) {
-      left.grow(bin_box(k, b - 1));
+      acc_lo = _mm_min_ps(acc_lo, bin_lo[k][b - 1]), acc_hi = _mm_max_ps(acc_hi, bin_hi[k][b - 1]);
       nl += bin_count[k][b - 1];
       if (nl == 0 || nl == r.size()) continue;
-      const double cost = kTraversalCost + (left.half_area() * nl + right_cost[b]) * inv_area;
+      const double cost = kTraversalCost + double((area.half_area(acc_lo, acc_hi) * float(nl) + right_cost[b]) * inv_area);
       if (cost < best.cost) best = Split{k, b, cost, nb};
     }
   }
@@ -247,25 +329,63 @@ Split Builder::find_split(const Range& r, std::size_t depth) const {
 }
 
 void Builder::apply_split(const Range& r, const Split& s, Range& left, Range& right) {
+  const int k = s.axis;
   uint32_t mid;
   if (s.bin < 0) {
     // Median by centroid (ties broken by scene index, so the order is fixed).
     mid = r.begin + r.size() / 2;
-    const int k = s.axis;
     std::nth_element(prims_.begin() + r.begin, prims_.begin() + mid, prims_.begin() + r.end,
                      [k](const Prim& a, const Prim& b) {
                        const float ca = a.centroid2(k), cb = b.centroid2(k);
                        return ca < cb || (ca == cb && a.id < b.id);
                      });
+  } else if (s.bins == 0) {
+    // The exact split of a small range: its first s.bin spheres in centroid order.
+    uint32_t order[kExactSplit];
+    sort_small(r, k, order);
+    Prim sorted[kExactSplit];
+    for (uint32_t i = 0; i < r.size(); ++i) sorted[i] = prims_[r.begin + order[i]];
+    std::copy(sorted, sorted + r.size(), prims_.begin() + r.begin);
+    mid = r.begin + uint32_t(s.bin);
   } else {
-    const int k = s.axis;
+    // One pass: partition by bin (computed as find_split bins, in SSE) and
+    // grow both sides' bounds on the way.
     const float lo = r.centroids.lo[k];
-    const float extent = r.centroids.hi[k] - lo;
-    const float scale = float(s.bins) * (1.f - 1.f / 1024.f) / extent;
-    auto it = std::partition(prims_.begin() + r.begin, prims_.begin() + r.end, [&](const Prim& p) {
-      return bin_of((p.centroid2(k) - lo) * scale, s.bins) < s.bin;
-    });
-    mid = uint32_t(it - prims_.begin());
+    const float scale = float(s.bins) * (1.f - 1.f / 1024.f) / (r.centroids.hi[k] - lo);
+    const __m128 cmin = _mm_set1_ps(lo), cscale = _mm_set1_ps(scale), top = _mm_set1_ps(float(s.bins - 1));
+    const int lane = k;
+    auto goes_left = [&](__m128 plo, __m128 phi) {
+      const __m128 v = _mm_mul_ps(_mm_sub_ps(_mm_add_ps(plo, phi), cmin), cscale);
+      const __m128i bin = _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(v, _mm_setzero_ps()), top));
+      alignas(16) int32_t b[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(b), bin);
+      return b[lane] < s.bin;
+    };
+    Bounds lb, rb;
+    uint32_t i = r.begin, j = r.end;
+    for (;;) {
+      __m128 plo = _mm_setzero_ps(), phi = plo;
+      while (i < j && (plo = prims_[i].lo4(), phi = prims_[i].hi4(), goes_left(plo, phi)))
+        lb.grow(plo, phi), ++i;
+      if (i == j) break;
+      __m128 qlo = _mm_setzero_ps(), qhi = qlo;
+      while (i < j - 1 && (qlo = prims_[j - 1].lo4(), qhi = prims_[j - 1].hi4(), !goes_left(qlo, qhi)))
+        rb.grow(qlo, qhi), --j;
+      // prims_[i] goes right; prims_[j - 1] goes left unless it is prims_[i].
+      if (i == j - 1) {
+        rb.grow(plo, phi), --j;
+        break;
+      }
+      std::swap(prims_[i], prims_[j - 1]);
+      lb.grow(qlo, qhi), rb.grow(plo, phi);
+      ++i, --j;
+    }
+    mid = i;
+    left = Range{r.begin, mid, {}, {}};
+    right = Range{mid, r.end, {}, {}};
+    lb.store(left);
+    rb.store(right);
+    return;
   }
   left = Range{r.begin, mid, {}, {}};
   right = Range{mid, r.end, {}, {}};
@@ -418,7 +538,7 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
                                const float* radius, const float* radius2, unsigned threads) {
   auto bvh = std::make_unique<Bvh>();
   if (count == 0 || count > BvhRef::kFirstMask) return count == 0 ? std::move(bvh) : nullptr;
-  std::vector<Prim> prims(count);
+  BigVector<Prim> prims(count);
   const float* centre[3] = {cx, cy, cz};
   for (std::size_t i = 0; i < count; ++i) {
     Prim& p = prims[i];
@@ -440,7 +560,7 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
   const std::size_t padded = leaves.count + BvhLeafSpheres::kPad;
   leaves.id.resize(padded, leaves.id.back());
   const float* source[5] = {cx, cy, cz, radius, radius2};
-  std::vector<float>* rows[5] = {&leaves.cx, &leaves.cy, &leaves.cz, &leaves.radius, &leaves.radius2};
+  FloatArray* rows[5] = {&leaves.cx, &leaves.cy, &leaves.cz, &leaves.radius, &leaves.radius2};
   for (int k = 0; k < 5; ++k) {
     rows[k]->resize(padded);
     float* out = rows[k]->data();

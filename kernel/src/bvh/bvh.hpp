@@ -10,6 +10,7 @@
 #include <memory>
 #include <vector>
 
+#include "../memory.hpp"
 #include "raypack/raypack.hpp"
 
 namespace raypack::detail {
@@ -55,8 +56,8 @@ struct alignas(64) BvhNode {
 /// one full-width load from its first sphere (lanes past count are unused).
 struct BvhLeafSpheres {
   static constexpr std::size_t kPad = 16;
-  std::vector<float> cx, cy, cz, radius, radius2;
-  std::vector<int32_t> id;  ///< the builder appends here; the rows follow at the end
+  FloatArray cx, cy, cz, radius, radius2;
+  BigVector<int32_t> id;  ///< the builder appends here; the rows follow at the end
   std::size_t count = 0;    ///< spheres, without the padding
 
   std::size_t bytes() const {
@@ -67,7 +68,7 @@ struct BvhLeafSpheres {
 };
 
 struct Bvh {
-  std::vector<BvhNode> nodes;  ///< nodes[0] is the root (if any sphere)
+  BigVector<BvhNode> nodes;  ///< nodes[0] is the root (if any sphere)
   BvhLeafSpheres spheres;
   float root_lo[3] = {0.f, 0.f, 0.f}, root_hi[3] = {0.f, 0.f, 0.f};
   std::size_t depth = 0;  ///< node levels, root = 1

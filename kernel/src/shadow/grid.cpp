@@ -57,7 +57,7 @@ ShadowGrid build_one(const BvhLeafSpheres& leaves, const float to_light[3], cons
   for (int k = 0; k < 3; ++k)
     g.box_lo[k] = float(std::max(-top, box_lo[k])), g.box_hi[k] = float(std::min(top, box_hi[k]));
 
-  std::vector<Projected> p(count);
+  BigVector<Projected> p(count);
   double umin = std::numeric_limits<double>::infinity(), vmin = umin, umax = -umin, vmax = -umin;
   for (std::size_t i = 0; i < count; ++i) {
     const double x = cx[i], y = cy[i], z = cz[i];
@@ -107,7 +107,7 @@ ShadowGrid build_one(const BvhLeafSpheres& leaves, const float to_light[3], cons
   for (std::size_t c = 0; c < cells; ++c) g.cell_start[c + 1] += g.cell_start[c];
   g.ids.assign(g.cell_start[cells] + ShadowGrid::kPad, 0);
   g.big.assign(g.big_count + ShadowGrid::kPad, 0);
-  std::vector<uint32_t> fill(g.cell_start.begin(), g.cell_start.end() - 1);
+  BigVector<uint32_t> fill(g.cell_start.begin(), g.cell_start.end() - 1);
   std::size_t nbig = 0;
   for (std::size_t i = 0; i < count; ++i) {
     const Span s = span(p[i]);

@@ -40,13 +40,13 @@ struct ShadowGrid {
   /// Origins outside this box (the spheres' box) are not served: the margin
   /// assumes an origin within the box's diagonal of every centre.
   float box_lo[3] = {0.f, 0.f, 0.f}, box_hi[3] = {0.f, 0.f, 0.f};
-  std::vector<uint32_t> cell_start;  ///< nu·nv + 1 offsets into ids
+  BigVector<uint32_t> cell_start;  ///< nu·nv + 1 offsets into ids
   /// The spheres of each cell as positions in the BVH's leaf rows (Bvh::spheres),
   /// ascending: neighbours in space are neighbours there, so a cell's
   /// spheres share cache lines, which scene indices in random order would not.
-  std::vector<int32_t> ids;
+  BigVector<int32_t> ids;
   /// Spheres whose disc spans too many cells to list (a ground sphere): every ray tests them.
-  std::vector<int32_t> big;
+  BigVector<int32_t> big;
   std::size_t big_count = 0;
 
   std::size_t bytes() const {

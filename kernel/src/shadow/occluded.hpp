@@ -100,7 +100,7 @@ inline MaskOf<Lane> grid_occluded(const detail::ShadowGrid& g, const detail::Sce
   for (std::size_t l = 0; l < W; ++l) {
     if (first[l] == last[l]) continue;
     const std::size_t p = std::size_t(g.ids[first[l]]);
-    for (const std::vector<float>* row : {&leaves.cx, &leaves.cy, &leaves.cz, &leaves.radius, &leaves.radius2})
+    for (const detail::FloatArray* row : {&leaves.cx, &leaves.cy, &leaves.cz, &leaves.radius, &leaves.radius2})
       __builtin_prefetch(row->data() + p);
   }
   for (std::size_t l = 0; l < W; ++l) {
