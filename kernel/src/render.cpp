@@ -126,24 +126,36 @@ Status render(const Scene& scene, const Camera& camera, const RenderOptions& opt
   const uint32_t tiles_x = (frame.width + detail::kTileSize - 1) / detail::kTileSize;
   const uint32_t tiles_y = (frame.height + detail::kTileSize - 1) / detail::kTileSize;
   const uint64_t tile_count = uint64_t(tiles_x) * tiles_y;
-  // More workers than tiles, or than a few per core, only costs thread starts.
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   unsigned threads = options.threads != 0 ? options.threads : cores;
-  threads = unsigned(std::min<uint64_t>({threads, tile_count, uint64_t(cores) * 4, 1024}));
+  // Workers take runs of consecutive tiles (row-major): a whole band of tiles
+  // when there are bands enough for 8 runs a thread. Threads that write into
+  // one cache line slow each other down: with single 16x16 tiles handed out
+  // in turn, neighbouring tiles share a line of the framebuffer at every
+  // row, and two threads rendered the default scene slower than one.
+  const uint64_t runs_wanted = uint64_t(std::min(threads, 1024u)) * 8;
+  const uint64_t run = tiles_y >= runs_wanted ? tiles_x : std::max<uint64_t>(1, tile_count / runs_wanted);
+  const uint64_t run_count = (tile_count + run - 1) / run;
+  // More workers than runs, or than a few per core, only costs thread starts.
+  threads = unsigned(std::min<uint64_t>({threads, run_count, uint64_t(cores) * 4, 1024}));
 
-  // Tiles are handed out by an atomic counter; every pixel is computed by the
+  // Runs are handed out by an atomic counter; every pixel is computed by the
   // same code whichever thread takes its tile, so the image does not depend
   // on the thread count or the order.
   std::atomic<uint64_t> next{0};
   std::vector<uint64_t> shadow_rays(threads, 0);
   auto worker = [&](unsigned w) {
-    for (uint64_t t = next.fetch_add(1); t < tile_count; t = next.fetch_add(1)) {
-      const uint32_t tx = uint32_t(t % tiles_x), ty = uint32_t(t / tiles_x);
-      const detail::TileRect tile{tx * detail::kTileSize, ty * detail::kTileSize,
-                                  std::min(frame.width, (tx + 1) * detail::kTileSize),
-                                  std::min(frame.height, (ty + 1) * detail::kTileSize)};
-      k.render_tile(view, frame, settings, tile, rgb, &shadow_rays[w]);
+    uint64_t local = 0;  // one write to the shared counts at the end, for the same reason
+    for (uint64_t r = next.fetch_add(1); r < run_count; r = next.fetch_add(1)) {
+      for (uint64_t t = r * run; t < std::min(tile_count, (r + 1) * run); ++t) {
+        const uint32_t tx = uint32_t(t % tiles_x), ty = uint32_t(t / tiles_x);
+        const detail::TileRect tile{tx * detail::kTileSize, ty * detail::kTileSize,
+                                    std::min(frame.width, (tx + 1) * detail::kTileSize),
+                                    std::min(frame.height, (ty + 1) * detail::kTileSize)};
+        k.render_tile(view, frame, settings, tile, rgb, &local);
+      }
     }
+    shadow_rays[w] = local;
   };
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::thread> pool;
