@@ -62,16 +62,20 @@ struct Tile {
 };
 
 /// Calls fn(tile) for every 16x16 tile of a width x height image on `threads`
-/// threads, the way raypack's renderer cuts its images.
+/// threads, as raypack's renderer cuts its images: a thread takes a whole band
+/// of tiles at a time (threads rendering neighbouring tiles share framebuffer
+/// cache lines and slow each other down).
 template <class Fn>
 void parallel_tiles(uint32_t width, uint32_t height, unsigned threads, Fn&& fn) {
   constexpr uint32_t kTile = 16;
   const uint32_t tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
-  parallel_chunks(std::size_t(tiles_x) * tiles_y, 1, threads, [&](std::size_t t, std::size_t) {
-    const uint32_t tx = uint32_t(t % tiles_x), ty = uint32_t(t / tiles_x);
-    const uint32_t x1 = (tx + 1) * kTile < width ? (tx + 1) * kTile : width;
+  parallel_chunks(tiles_y, 1, threads, [&](std::size_t band, std::size_t) {
+    const uint32_t ty = uint32_t(band);
     const uint32_t y1 = (ty + 1) * kTile < height ? (ty + 1) * kTile : height;
-    fn(Tile{tx * kTile, ty * kTile, x1, y1});
+    for (uint32_t tx = 0; tx < tiles_x; ++tx) {
+      const uint32_t x1 = (tx + 1) * kTile < width ? (tx + 1) * kTile : width;
+      fn(Tile{tx * kTile, ty * kTile, x1, y1});
+    }
   });
 }
 
