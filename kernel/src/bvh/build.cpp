@@ -69,16 +69,6 @@ struct Range {
   uint32_t size() const { return end - begin; }
 };
 
-/// How a range splits: bins [0, bin) of `axis` go left, or with bins == 0 the
-/// first `bin` spheres in centroid order; bin < 0 is an object median.
-/// axis < 0: no split found.
-struct Split {
-  int axis = -1;
-  int bin = 0;
-  double cost = std::numeric_limits<double>::infinity();  ///< relative to the range's area
-  int bins = kBins;  ///< how many bins the range was cut into (0: sorted, exact)
-};
-
 /// Ranges this small are split exactly (every cut between the spheres sorted
 /// by centroid) rather than binned: cheaper than a bin sweep, and never worse.
 constexpr uint32_t kExactSplit = 8;
@@ -127,6 +117,19 @@ struct Bounds {
       r.centroids.lo[k] = v[2][k], r.centroids.hi[k] = v[3][k];
     }
   }
+};
+
+/// How a range splits: bins [0, bin) of `axis` go left, or with bins == 0 the
+/// first `bin` spheres in centroid order; bin < 0 is an object median.
+/// axis < 0: no split found.
+struct Split {
+  Split() = default;
+  Split(int axis_, int bin_, double cost_, int bins_ = kBins) : axis(axis_), bin(bin_), cost(cost_), bins(bins_) {}
+  int axis = -1;
+  int bin = 0;
+  double cost = std::numeric_limits<double>::infinity();  ///< relative to the range's area
+  int bins = kBins;  ///< how many bins the range was cut into (0: sorted, exact)
+  Bounds left, right;  ///< of the two sides, for a binned split (from its bins)
 };
 
 class Builder {
@@ -217,18 +220,33 @@ class Builder {
 };
 
 void Builder::sort_small(const Range& r, int axis, uint32_t* order) const {
+  // Each sphere's place is the number of spheres before it, counted 8 at a
+  // time in SSE: no data-dependent branch (an insertion sort mispredicted
+  // about once a sphere). Unused slots hold NaN keys, which nothing precedes.
+  static constexpr auto kBitCount = [] {
+    struct Table { uint8_t v[256]; } t{};
+    for (int i = 0; i < 256; ++i) t.v[i] = uint8_t((i & 1) + (i >> 1 & 1) + (i >> 2 & 1) + (i >> 3 & 1) + (i >> 4 & 1) + (i >> 5 & 1) + (i >> 6 & 1) + (i >> 7 & 1));
+    return t;
+  }();
+  static_assert(kExactSplit == 8, "sort_small compares 8 keys in two SSE rows");
   const uint32_t n = r.size();
+  alignas(16) float key[8];
+  alignas(16) int32_t id[8];
+  for (uint32_t i = 0; i < 8; ++i) {
+    key[i] = i < n ? prims_[r.begin + i].centroid2(axis) : std::numeric_limits<float>::quiet_NaN();
+    id[i] = i < n ? int32_t(prims_[r.begin + i].id) : 0;  // ids fit: count <= BvhRef::kFirstMask
+  }
+  const __m128 k0 = _mm_load_ps(key), k1 = _mm_load_ps(key + 4);
+  const __m128i i0 = _mm_load_si128(reinterpret_cast<const __m128i*>(id));
+  const __m128i i1 = _mm_load_si128(reinterpret_cast<const __m128i*>(id + 4));
   for (uint32_t i = 0; i < n; ++i) {
-    const Prim& p = prims_[r.begin + i];
-    const float c = p.centroid2(axis);
-    uint32_t j = i;
-    for (; j > 0; --j) {
-      const Prim& q = prims_[r.begin + order[j - 1]];
-      const float cq = q.centroid2(axis);
-      if (!(c < cq || (c == cq && p.id < q.id))) break;
-      order[j] = order[j - 1];
-    }
-    order[j] = i;
+    const __m128 ki = _mm_set1_ps(key[i]);
+    const __m128i ii = _mm_set1_epi32(id[i]);
+    auto before = [&](__m128 kj, __m128i ij) {
+      const __m128 tie = _mm_and_ps(_mm_cmpeq_ps(kj, ki), _mm_castsi128_ps(_mm_cmplt_epi32(ij, ii)));
+      return _mm_movemask_ps(_mm_or_ps(_mm_cmplt_ps(kj, ki), tie));
+    };
+    order[kBitCount.v[before(k0, i0) | before(k1, i1) << 4]] = i;
   }
 }
 
@@ -274,12 +292,14 @@ Split Builder::find_split(const Range& r, std::size_t depth) const {
   // Bins as SSE boxes (x, y, z, unused): the hot loop of the build. Ranges
   // under kBins spheres get one bin per sphere.
   const int nb = int(std::min<uint32_t>(kBins, r.size()));
-  __m128 bin_lo[3][kBins], bin_hi[3][kBins];
+  // Each bin also keeps the bounds of its doubled centroids: a split's two
+  // sides then get their bounds from the bins, not from another pass.
+  __m128 bin_lo[3][kBins], bin_hi[3][kBins], bin_clo[3][kBins], bin_chi[3][kBins];
   uint32_t bin_count[3][kBins] = {};
   const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
   const __m128 ninf = _mm_sub_ps(_mm_setzero_ps(), inf);
   for (int k = 0; k < 3; ++k)
-    for (int b = 0; b < nb; ++b) bin_lo[k][b] = inf, bin_hi[k][b] = ninf;
+    for (int b = 0; b < nb; ++b) bin_lo[k][b] = bin_clo[k][b] = inf, bin_hi[k][b] = bin_chi[k][b] = ninf;
   float scale[3];
   for (int k = 0; k < 3; ++k) {
     const float extent = r.centroids.hi[k] - r.centroids.lo[k];
@@ -292,13 +312,16 @@ Split Builder::find_split(const Range& r, std::size_t depth) const {
     const __m128 lo = prims_[i].lo4(), hi = prims_[i].hi4();
     // Clamp in float before converting, exactly as apply_split() does: NaN and
     // negative go to bin 0, anything past the top (inf included) to nb - 1.
-    const __m128 v = _mm_mul_ps(_mm_sub_ps(_mm_add_ps(lo, hi), cmin), cscale);
+    const __m128 c = _mm_add_ps(lo, hi);  // the same sum centroid2() makes
+    const __m128 v = _mm_mul_ps(_mm_sub_ps(c, cmin), cscale);
     const __m128i bin = _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(v, _mm_setzero_ps()), top));
     alignas(16) int32_t b[4];
     _mm_store_si128(reinterpret_cast<__m128i*>(b), bin);
     for (int k = 0; k < 3; ++k) {
       bin_lo[k][b[k]] = _mm_min_ps(bin_lo[k][b[k]], lo);
       bin_hi[k][b[k]] = _mm_max_ps(bin_hi[k][b[k]], hi);
+      bin_clo[k][b[k]] = _mm_min_ps(bin_clo[k][b[k]], c);
+      bin_chi[k][b[k]] = _mm_max_ps(bin_chi[k][b[k]], c);
       ++bin_count[k][b[k]];
     }
   }
@@ -324,7 +347,13 @@ Split Builder::find_split(const Range& r, std::size_t depth) const {
       if (cost < best.cost) best = Split{k, b, cost, nb};
     }
   }
-  if (best.axis < 0) best = Split{0, -1, kTraversalCost + double(r.size())};  // all centroids equal
+  if (best.axis < 0) return Split{0, -1, kTraversalCost + double(r.size())};  // all centroids equal
+  for (int b = 0; b < nb; ++b) {
+    Bounds& side = b < best.bin ? best.left : best.right;
+    const int k = best.axis;
+    side.lo = _mm_min_ps(side.lo, bin_lo[k][b]), side.hi = _mm_max_ps(side.hi, bin_hi[k][b]);
+    side.clo = _mm_min_ps(side.clo, bin_clo[k][b]), side.chi = _mm_max_ps(side.chi, bin_chi[k][b]);
+  }
   return best;
 }
 
@@ -348,43 +377,26 @@ void Builder::apply_split(const Range& r, const Split& s, Range& left, Range& ri
     std::copy(sorted, sorted + r.size(), prims_.begin() + r.begin);
     mid = r.begin + uint32_t(s.bin);
   } else {
-    // One pass: partition by bin (computed as find_split bins, in SSE) and
-    // grow both sides' bounds on the way.
+    // A branchless Lomuto partition by bin, computed as find_split bins (the
+    // sides fall at random, so a branch here mispredicts half the time). The
+    // two sides' bounds come from the bins.
     const float lo = r.centroids.lo[k];
     const float scale = float(s.bins) * (1.f - 1.f / 1024.f) / (r.centroids.hi[k] - lo);
-    const __m128 cmin = _mm_set1_ps(lo), cscale = _mm_set1_ps(scale), top = _mm_set1_ps(float(s.bins - 1));
-    const int lane = k;
-    auto goes_left = [&](__m128 plo, __m128 phi) {
-      const __m128 v = _mm_mul_ps(_mm_sub_ps(_mm_add_ps(plo, phi), cmin), cscale);
-      const __m128i bin = _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(v, _mm_setzero_ps()), top));
-      alignas(16) int32_t b[4];
-      _mm_store_si128(reinterpret_cast<__m128i*>(b), bin);
-      return b[lane] < s.bin;
-    };
-    Bounds lb, rb;
-    uint32_t i = r.begin, j = r.end;
-    for (;;) {
-      __m128 plo = _mm_setzero_ps(), phi = plo;
-      while (i < j && (plo = prims_[i].lo4(), phi = prims_[i].hi4(), goes_left(plo, phi)))
-        lb.grow(plo, phi), ++i;
-      if (i == j) break;
-      __m128 qlo = _mm_setzero_ps(), qhi = qlo;
-      while (i < j - 1 && (qlo = prims_[j - 1].lo4(), qhi = prims_[j - 1].hi4(), !goes_left(qlo, qhi)))
-        rb.grow(qlo, qhi), --j;
-      // prims_[i] goes right; prims_[j - 1] goes left unless it is prims_[i].
-      if (i == j - 1) {
-        rb.grow(plo, phi), --j;
-        break;
-      }
-      std::swap(prims_[i], prims_[j - 1]);
-      lb.grow(qlo, qhi), rb.grow(plo, phi);
-      ++i, --j;
+    const float top = float(s.bins - 1);
+    uint32_t l = r.begin;
+    for (uint32_t i = r.begin; i < r.end; ++i) {
+      const Prim p = prims_[i];
+      float v = (p.centroid2(k) - lo) * scale;  // clamped as the SSE binning clamps
+      v = v > 0.f ? v : 0.f;
+      v = v < top ? v : top;
+      prims_[i] = prims_[l];
+      prims_[l] = p;
+      l += uint32_t(int(v) < s.bin);
     }
-    mid = i;
-    left = Range{r.begin, mid, {}, {}};
-    right = Range{mid, r.end, {}, {}};
-    lb.store(left);
-    rb.store(right);
+    left = Range{r.begin, l, {}, {}};
+    right = Range{l, r.end, {}, {}};
+    s.left.store(left);
+    s.right.store(right);
     return;
   }
   left = Range{r.begin, mid, {}, {}};
