@@ -10,6 +10,9 @@
 #pragma once
 
 #include <cstddef>
+#include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace raypack::detail {
@@ -31,6 +34,18 @@ struct BigAllocator {
     return static_cast<T*>(allocate_big(n * sizeof(T)));
   }
   void deallocate(T* p, std::size_t) noexcept { free_big(p); }
+  /// Elements made without a value (vector(n), resize(n), emplace_back()) are
+  /// default-initialised, not zeroed: big arrays are written in full right
+  /// after they are sized, and zeroing them first was one more pass over
+  /// memory. Give a value (assign(n, 0)) where zeros are wanted.
+  template <class U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible<U>::value) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
   template <class U>
   bool operator==(const BigAllocator<U>&) const { return true; }
   template <class U>

@@ -37,7 +37,9 @@ void expect_same_tree(const detail::Bvh& a, const detail::Bvh& b, const std::str
 }
 
 TEST(BvhBuild, SameTreeForAnyThreadCount) {
-  for (std::size_t n : {1u, 9u, 70u, 5000u, 60000u}) {
+  // 300,000 spheres: with several threads the top ranges are binned and
+  // partitioned in blocks (kernel/src/bvh/build.cpp, kBlockedRange).
+  for (std::size_t n : {1u, 9u, 70u, 5000u, 60000u, 300000u}) {
     tools::SceneDesc desc;
     ASSERT_TRUE(tools::builtin_scene("random-" + std::to_string(n), 3, &desc));
     const Scene one = committed(desc, 1);

@@ -69,6 +69,86 @@ struct Range {
   uint32_t size() const { return end - begin; }
 };
 
+/// With several threads, ranges of at least kBlockedRange spheres are binned
+/// and partitioned in blocks of kBlock, on all of them. The bins are exact
+/// (min, max, sums) and a partition's order never reaches the tree (see
+/// emit_leaf), so the tree is the same on any number of threads.
+constexpr uint32_t kBlock = 1u << 15;
+constexpr uint32_t kBlockedRange = 4 * kBlock;
+
+/// Calls fn(begin, end, worker) for the blocks of kBlock indices in [0, count)
+/// on up to `threads` threads (the caller is worker 0). fn must not throw.
+template <class Fn>
+void for_each_block(std::size_t count, unsigned threads, Fn&& fn) {
+  const std::size_t blocks = (count + kBlock - 1) / kBlock;
+  std::atomic<std::size_t> next{0};
+  auto work = [&](unsigned w) {
+    for (std::size_t b; (b = next.fetch_add(1)) < blocks;)
+      fn(uint32_t(b * kBlock), uint32_t(std::min(count, (b + 1) * kBlock)), w);
+  };
+  const unsigned workers = unsigned(std::min<std::size_t>(threads, blocks));
+  std::vector<std::thread> pool;
+  pool.reserve(workers);
+  for (unsigned w = 1; w < workers; ++w) {
+    try {
+      pool.emplace_back(work, w);
+    } catch (const std::system_error&) {
+      break;  // fewer threads than asked: the others share the blocks
+    }
+  }
+  work(0);
+  for (std::thread& t : pool) t.join();
+}
+
+/// Bins of one range on each axis, as SSE boxes (x, y, z, unused): the box
+/// of the spheres in each bin, the box of their doubled centroids (so a
+/// split's two sides get their bounds from the bins, not from another pass)
+/// and how many there are. Filling them is the hot loop of the build.
+struct Bins {
+  Bins(int bins, const float (&centroid_lo)[3], const float (&scale)[3])
+      : nb(bins),
+        cmin(_mm_setr_ps(centroid_lo[0], centroid_lo[1], centroid_lo[2], 0.f)),
+        cscale(_mm_setr_ps(scale[0], scale[1], scale[2], 0.f)),
+        top(_mm_set1_ps(float(bins - 1))) {
+    const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+    const __m128 ninf = _mm_sub_ps(_mm_setzero_ps(), inf);
+    for (int k = 0; k < 3; ++k)
+      for (int b = 0; b < nb; ++b) lo[k][b] = clo[k][b] = inf, hi[k][b] = chi[k][b] = ninf, count[k][b] = 0;
+  }
+  void add(const Prim* first, const Prim* last) {
+    for (const Prim* p = first; p != last; ++p) {
+      const __m128 plo = p->lo4(), phi = p->hi4();
+      // Clamp in float before converting, exactly as apply_split() does: NaN
+      // and negative go to bin 0, anything past the top (inf included) to nb - 1.
+      const __m128 c = _mm_add_ps(plo, phi);  // the same sum centroid2() makes
+      const __m128 v = _mm_mul_ps(_mm_sub_ps(c, cmin), cscale);
+      const __m128i bin = _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(v, _mm_setzero_ps()), top));
+      alignas(16) int32_t b[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(b), bin);
+      for (int k = 0; k < 3; ++k) {
+        lo[k][b[k]] = _mm_min_ps(lo[k][b[k]], plo);
+        hi[k][b[k]] = _mm_max_ps(hi[k][b[k]], phi);
+        clo[k][b[k]] = _mm_min_ps(clo[k][b[k]], c);
+        chi[k][b[k]] = _mm_max_ps(chi[k][b[k]], c);
+        ++count[k][b[k]];
+      }
+    }
+  }
+  void merge(const Bins& o) {
+    for (int k = 0; k < 3; ++k)
+      for (int b = 0; b < nb; ++b) {
+        lo[k][b] = _mm_min_ps(lo[k][b], o.lo[k][b]), hi[k][b] = _mm_max_ps(hi[k][b], o.hi[k][b]);
+        clo[k][b] = _mm_min_ps(clo[k][b], o.clo[k][b]), chi[k][b] = _mm_max_ps(chi[k][b], o.chi[k][b]);
+        count[k][b] += o.count[k][b];
+      }
+  }
+
+  int nb;
+  __m128 cmin, cscale, top;
+  __m128 lo[3][kBins], hi[3][kBins], clo[3][kBins], chi[3][kBins];
+  uint32_t count[3][kBins];
+};
+
 /// Ranges this small are split exactly (every cut between the spheres sorted
 /// by centroid) rather than binned: cheaper than a bin sweep, and never worse.
 constexpr uint32_t kExactSplit = 8;
@@ -135,8 +215,11 @@ struct Split {
 class Builder {
  public:
   /// `spheres` = {cx, cy, cz, radius}: only read to recognise exact duplicates.
-  Builder(BigVector<Prim>& prims, Bvh& bvh, const float* const* spheres)
-      : prims_(prims), bvh_(bvh), spheres_(spheres) {}
+  /// `scratch` (as many prims as `prims`; null unless blocked ranges can
+  /// occur) is where blocked partitions scatter a range, at the range's own
+  /// positions.
+  Builder(BigVector<Prim>& prims, Bvh& bvh, const float* const* spheres, Prim* scratch, unsigned threads = 1)
+      : prims_(prims), bvh_(bvh), spheres_(spheres), scratch_(scratch), threads_(threads) {}
 
   Range whole() const {
     Range r{0, uint32_t(prims_.size()), {}, {}};
@@ -151,8 +234,9 @@ class Builder {
   };
 
   /// The root node (always a node, even over a single leaf) and the tree
-  /// below it, its subtrees on up to `threads` threads.
-  void build_root(const Range& range, unsigned threads);
+  /// below it: the root's big ranges in blocks, then its subtrees, on the
+  /// builder's threads.
+  void build_root(const Range& range);
 
  private:
   /// Splits `first` into up to 8 children (the node's layout, nothing emitted).
@@ -208,15 +292,28 @@ class Builder {
     return one;
   }
   static bool fills_slot(const Child& c) { return c.range.size() > 1 && (!c.leaf || c.range.size() > kSlotLeaf); }
+  /// A leaf lists its spheres by scene index. Everything else in the tree
+  /// depends only on which spheres each range holds, never on their order in
+  /// it, so the partitions are free to reorder (and do, differently on one
+  /// thread and on several).
   uint32_t emit_leaf(const Range& r) {
-    const uint32_t first = uint32_t(bvh_.spheres.id.size());
-    for (uint32_t i = r.begin; i < r.end; ++i) bvh_.spheres.id.push_back(int32_t(prims_[i].id));
+    auto& ids = bvh_.spheres.id;
+    const uint32_t first = uint32_t(ids.size());
+    for (uint32_t i = r.begin; i < r.end; ++i) {
+      const int32_t id = int32_t(prims_[i].id);
+      std::size_t j = ids.size();
+      ids.push_back(id);
+      for (; j > first && ids[j - 1] > id; --j) ids[j] = ids[j - 1];
+      ids[j] = id;
+    }
     return BvhRef::leaf(first, r.size());
   }
 
   BigVector<Prim>& prims_;
   Bvh& bvh_;
   const float* const* spheres_;
+  Prim* scratch_;
+  unsigned threads_;  ///< for blocked ranges: the root's builder has them all, subtrees' one
 };
 
 void Builder::sort_small(const Range& r, int axis, uint32_t* order) const {
@@ -289,42 +386,32 @@ Split Builder::find_split(const Range& r, std::size_t depth) const {
     return Split{axis, -1, kTraversalCost + double(r.size())};
   }
   if (r.size() <= kExactSplit) return find_split_exact(r);
-  // Bins as SSE boxes (x, y, z, unused): the hot loop of the build. Ranges
-  // under kBins spheres get one bin per sphere.
+  // Ranges under kBins spheres get one bin per sphere.
   const int nb = int(std::min<uint32_t>(kBins, r.size()));
-  // Each bin also keeps the bounds of its doubled centroids: a split's two
-  // sides then get their bounds from the bins, not from another pass.
-  __m128 bin_lo[3][kBins], bin_hi[3][kBins], bin_clo[3][kBins], bin_chi[3][kBins];
-  uint32_t bin_count[3][kBins] = {};
-  const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
-  const __m128 ninf = _mm_sub_ps(_mm_setzero_ps(), inf);
-  for (int k = 0; k < 3; ++k)
-    for (int b = 0; b < nb; ++b) bin_lo[k][b] = bin_clo[k][b] = inf, bin_hi[k][b] = bin_chi[k][b] = ninf;
   float scale[3];
   for (int k = 0; k < 3; ++k) {
     const float extent = r.centroids.hi[k] - r.centroids.lo[k];
     scale[k] = extent > 0.f ? float(nb) * (1.f - 1.f / 1024.f) / extent : 0.f;
   }
-  const __m128 cmin = _mm_setr_ps(r.centroids.lo[0], r.centroids.lo[1], r.centroids.lo[2], 0.f);
-  const __m128 cscale = _mm_setr_ps(scale[0], scale[1], scale[2], 0.f);
-  const __m128 top = _mm_set1_ps(float(nb - 1));
-  for (uint32_t i = r.begin; i < r.end; ++i) {
-    const __m128 lo = prims_[i].lo4(), hi = prims_[i].hi4();
-    // Clamp in float before converting, exactly as apply_split() does: NaN and
-    // negative go to bin 0, anything past the top (inf included) to nb - 1.
-    const __m128 c = _mm_add_ps(lo, hi);  // the same sum centroid2() makes
-    const __m128 v = _mm_mul_ps(_mm_sub_ps(c, cmin), cscale);
-    const __m128i bin = _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(v, _mm_setzero_ps()), top));
-    alignas(16) int32_t b[4];
-    _mm_store_si128(reinterpret_cast<__m128i*>(b), bin);
-    for (int k = 0; k < 3; ++k) {
-      bin_lo[k][b[k]] = _mm_min_ps(bin_lo[k][b[k]], lo);
-      bin_hi[k][b[k]] = _mm_max_ps(bin_hi[k][b[k]], hi);
-      bin_clo[k][b[k]] = _mm_min_ps(bin_clo[k][b[k]], c);
-      bin_chi[k][b[k]] = _mm_max_ps(bin_chi[k][b[k]], c);
-      ++bin_count[k][b[k]];
-    }
+  Bins bins(nb, r.centroids.lo, scale);
+  if (r.size() < kBlockedRange || threads_ == 1) {
+    bins.add(&prims_[r.begin], &prims_[0] + r.end);
+  } else {
+    // Fixed blocks, each worker into its own bins, merged: min, max and sums
+    // are exact, so the bins do not depend on which worker took which block.
+    std::vector<Bins> partial(threads_, bins);
+    for_each_block(r.size(), threads_, [&](uint32_t b0, uint32_t b1, unsigned w) {
+      partial[w].add(&prims_[r.begin + b0], &prims_[r.begin] + b1);
+    });
+    for (const Bins& p : partial) bins.merge(p);
   }
+  const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  const __m128 ninf = _mm_sub_ps(_mm_setzero_ps(), inf);
+  const auto& bin_lo = bins.lo;
+  const auto& bin_hi = bins.hi;
+  const auto& bin_clo = bins.clo;
+  const auto& bin_chi = bins.chi;
+  const auto& bin_count = bins.count;
   const AreaScale area(r.box);
   const float inv_area = 1.f / std::max(area.half_area(r.box), std::numeric_limits<float>::min());
   for (int k = 0; k < 3; ++k) {
@@ -383,15 +470,46 @@ void Builder::apply_split(const Range& r, const Split& s, Range& left, Range& ri
     const float lo = r.centroids.lo[k];
     const float scale = float(s.bins) * (1.f - 1.f / 1024.f) / (r.centroids.hi[k] - lo);
     const float top = float(s.bins - 1);
-    uint32_t l = r.begin;
-    for (uint32_t i = r.begin; i < r.end; ++i) {
-      const Prim p = prims_[i];
+    auto goes_left = [&](const Prim& p) {
       float v = (p.centroid2(k) - lo) * scale;  // clamped as the SSE binning clamps
       v = v > 0.f ? v : 0.f;
       v = v < top ? v : top;
+      return int(v) < s.bin;
+    };
+    if (r.size() >= kBlockedRange && threads_ > 1) {
+      // Blocked and stable: count each block's left spheres, then every
+      // block scatters its spheres into the scratch at their places, and the
+      // range is copied back.
+      std::vector<uint32_t> offset((r.size() + kBlock - 1) / kBlock + 1, 0);
+      for_each_block(r.size(), threads_, [&](uint32_t b0, uint32_t b1, unsigned) {
+        uint32_t n = 0;
+        for (uint32_t i = r.begin + b0; i < r.begin + b1; ++i) n += uint32_t(goes_left(prims_[i]));
+        offset[b0 / kBlock + 1] = n;
+      });
+      for (std::size_t b = 1; b < offset.size(); ++b) offset[b] += offset[b - 1];
+      const uint32_t mid = r.begin + offset.back();
+      for_each_block(r.size(), threads_, [&](uint32_t b0, uint32_t b1, unsigned) {
+        uint32_t l = r.begin + offset[b0 / kBlock], g = mid + (b0 - offset[b0 / kBlock]);
+        for (uint32_t i = r.begin + b0; i < r.begin + b1; ++i) {
+          const Prim& p = prims_[i];
+          if (goes_left(p)) scratch_[l++] = p; else scratch_[g++] = p;
+        }
+      });
+      for_each_block(r.size(), threads_, [&](uint32_t b0, uint32_t b1, unsigned) {
+        std::copy(scratch_ + r.begin + b0, scratch_ + r.begin + b1, prims_.begin() + r.begin + b0);
+      });
+      left = Range{r.begin, mid, {}, {}};
+      right = Range{mid, r.end, {}, {}};
+      s.left.store(left);
+      s.right.store(right);
+      return;
+    }
+    uint32_t l = r.begin;
+    for (uint32_t i = r.begin; i < r.end; ++i) {
+      const Prim p = prims_[i];
       prims_[i] = prims_[l];
       prims_[l] = p;
-      l += uint32_t(int(v) < s.bin);
+      l += uint32_t(goes_left(p));
     }
     left = Range{r.begin, l, {}, {}};
     right = Range{l, r.end, {}, {}};
@@ -438,7 +556,7 @@ void Builder::write_node(uint32_t index, const Child (&children)[kBvhWidth], std
 
 uint32_t Builder::build_node(const Child& first, std::size_t depth) {
   const uint32_t index = uint32_t(bvh_.nodes.size());
-  bvh_.nodes.emplace_back();
+  bvh_.nodes.push_back(BvhNode{});  // zeroed, padding too: trees compare byte for byte
   bvh_.depth = std::max(bvh_.depth, depth + 1);
   Child children[kBvhWidth];
   const std::size_t count = plan_node(first, depth, children);
@@ -465,8 +583,8 @@ uint32_t Builder::splice(const Bvh& sub) {
   return node_base;
 }
 
-void Builder::build_root(const Range& range, unsigned threads) {
-  bvh_.nodes.emplace_back();
+void Builder::build_root(const Range& range) {
+  bvh_.nodes.push_back(BvhNode{});  // zeroed, padding too: trees compare byte for byte
   bvh_.depth = 1;
   Child children[kBvhWidth];
   const std::size_t count = plan_node(make_child(range, 0), 0, children);
@@ -491,7 +609,7 @@ void Builder::build_root(const Range& range, unsigned threads) {
         // Measured: about n / 16 nodes (full nodes, leaves of 2 to 4 spheres).
         subtrees[c].nodes.reserve(children[c].range.size() / 12 + 8);
         subtrees[c].spheres.id.reserve(children[c].range.size());
-        Builder sub(prims_, subtrees[c], spheres_);
+        Builder sub(prims_, subtrees[c], spheres_, scratch_);
         sub.build_node(children[c], 1);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(failure_mutex);
@@ -500,7 +618,7 @@ void Builder::build_root(const Range& range, unsigned threads) {
     }
   };
   std::vector<std::thread> pool;
-  const unsigned workers = unsigned(std::min<std::size_t>(threads, job_count));
+  const unsigned workers = unsigned(std::min<std::size_t>(threads_, job_count));
   for (unsigned w = 1; w < workers; ++w) {
     try {
       pool.emplace_back(work);
@@ -550,20 +668,24 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
                                const float* radius, const float* radius2, unsigned threads) {
   auto bvh = std::make_unique<Bvh>();
   if (count == 0 || count > BvhRef::kFirstMask) return count == 0 ? std::move(bvh) : nullptr;
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   BigVector<Prim> prims(count);
   const float* centre[3] = {cx, cy, cz};
-  for (std::size_t i = 0; i < count; ++i) {
-    Prim& p = prims[i];
-    for (int k = 0; k < 3; ++k) p.lo[k] = down(centre[k][i] - radius[i]), p.hi[k] = up(centre[k][i] + radius[i]);
-    p.id = uint32_t(i);
-    p.pad = 0.f;
-  }
+  for_each_block(count, threads, [&](uint32_t begin, uint32_t end, unsigned) {
+    for (uint32_t i = begin; i < end; ++i) {
+      Prim& p = prims[i];
+      for (int k = 0; k < 3; ++k) p.lo[k] = down(centre[k][i] - radius[i]), p.hi[k] = up(centre[k][i] + radius[i]);
+      p.id = i;
+      p.pad = 0.f;
+    }
+  });
   const float* spheres[4] = {cx, cy, cz, radius};
-  Builder builder(prims, *bvh, spheres);
+  BigVector<Prim> scratch(count >= kBlockedRange && threads > 1 ? count : 0);
+  Builder builder(prims, *bvh, spheres, scratch.data(), threads);
   const Range all = builder.whole();
   for (int k = 0; k < 3; ++k) bvh->root_lo[k] = all.box.lo[k], bvh->root_hi[k] = all.box.hi[k];
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  builder.build_root(all, threads);
+  builder.build_root(all);
+  scratch = BigVector<Prim>{};
   // The leaf rows: each sphere's floats by its scene index, then the padding
   // (copies of the last sphere, never read as hits: lanes past a leaf's count
   // are masked).
@@ -573,11 +695,14 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
   leaves.id.resize(padded, leaves.id.back());
   const float* source[5] = {cx, cy, cz, radius, radius2};
   FloatArray* rows[5] = {&leaves.cx, &leaves.cy, &leaves.cz, &leaves.radius, &leaves.radius2};
-  for (int k = 0; k < 5; ++k) {
-    rows[k]->resize(padded);
-    float* out = rows[k]->data();
-    for (std::size_t j = 0; j < padded; ++j) out[j] = source[k][std::size_t(leaves.id[j])];
-  }
+  for (FloatArray* row : rows) row->resize(padded);
+  // One pass for all five rows: the five loads of a sphere overlap.
+  for_each_block(padded, threads, [&](uint32_t begin, uint32_t end, unsigned) {
+    for (uint32_t j = begin; j < end; ++j) {
+      const std::size_t i = std::size_t(leaves.id[j]);
+      for (int k = 0; k < 5; ++k) (*rows[k])[j] = source[k][i];
+    }
+  });
   bvh->nodes.shrink_to_fit();
   return bvh;
 }
