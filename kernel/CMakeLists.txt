@@ -20,6 +20,7 @@ endif()
 add_library(raypack ${RAYPACK_LIBRARY_TYPE}
   src/c_api.cpp
   src/memory.cpp
+  src/workers.cpp
   src/scene.cpp
   src/bvh/build.cpp
   src/shadow/grid.cpp

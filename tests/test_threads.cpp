@@ -1,7 +1,13 @@
 // Thread-count invariance: every pixel is computed by the same code whatever
 // thread takes its tile, so renders with 1, 2, 3 and 7 threads are identical
-// bit for bit, on every ISA path and several scenes.
+// bit for bit, on every ISA path and several scenes. And the worker pool the
+// renders share (kernel/src/workers.hpp): callers on many threads at once,
+// and a forked child, still get the whole image.
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstring>
+#include <thread>
 
 #include "test_support.hpp"
 
@@ -49,6 +55,64 @@ std::string case_name(const ::testing::TestParamInfo<std::tuple<Isa, SceneCase>>
 
 INSTANTIATE_TEST_SUITE_P(Isas, ThreadsTest, ::testing::Combine(::testing::ValuesIn(kAllIsas), ::testing::ValuesIn(kScenes)),
                          case_name);
+
+/// The default scene at 96x72 on `threads` threads, with its shadow-ray count.
+std::vector<float> default_image(const Scene& scene, const Camera& camera, unsigned threads, uint64_t* shadow_rays) {
+  RenderOptions options;
+  options.threads = threads;
+  std::vector<float> rgb(std::size_t(camera.width) * camera.height * 3, -1.f);
+  RenderStats stats;
+  EXPECT_TRUE(render(scene, camera, options, rgb.data(), &stats).ok());
+  *shadow_rays = stats.shadow_rays;
+  return rgb;
+}
+
+TEST(WorkerPool, ManyCallersAtOnceEachGetTheWholeImage) {
+  tools::SceneDesc desc;
+  ASSERT_TRUE(tools::builtin_scene("default", 1, &desc));
+  const Scene scene = scene_of(desc);
+  Camera camera = desc.camera;
+  camera.width = 96, camera.height = 72;
+  uint64_t want_shadow = 0;
+  const std::vector<float> want = default_image(scene, camera, 1, &want_shadow);
+  // Four callers, each asking for 3 workers, 25 frames each: while one holds
+  // the pool the others start threads of their own.
+  std::vector<int> wrong(4, 0);
+  std::vector<std::thread> callers;
+  for (int c = 0; c < 4; ++c)
+    callers.emplace_back([&, c] {
+      for (int frame = 0; frame < 25; ++frame) {
+        uint64_t shadow = 0;
+        const std::vector<float> got = default_image(scene, camera, 3, &shadow);
+        if (shadow != want_shadow || std::memcmp(got.data(), want.data(), got.size() * sizeof(float)) != 0) ++wrong[c];
+      }
+    });
+  for (std::thread& t : callers) t.join();
+  for (int c = 0; c < 4; ++c) EXPECT_EQ(wrong[c], 0) << "caller " << c;
+}
+
+TEST(WorkerPool, ForkedChildRendersTheSameImage) {
+  tools::SceneDesc desc;
+  ASSERT_TRUE(tools::builtin_scene("default", 1, &desc));
+  const Scene scene = scene_of(desc);
+  Camera camera = desc.camera;
+  camera.width = 96, camera.height = 72;
+  uint64_t want_shadow = 0;
+  const std::vector<float> want = default_image(scene, camera, 2, &want_shadow);  // the pool exists now
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    alarm(60);  // a hang becomes SIGALRM, not a stuck test
+    uint64_t shadow = 0;
+    const std::vector<float> got = default_image(scene, camera, 2, &shadow);
+    const bool same = shadow == want_shadow && std::memcmp(got.data(), want.data(), got.size() * sizeof(float)) == 0;
+    _exit(same ? 0 : 1);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status)) << "child ended by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "the child's image differs";
+}
 
 }  // namespace
 }  // namespace raypack::testing

@@ -1,5 +1,5 @@
 // The renderer: validates the camera, cuts the image into tiles and hands them
-// to a pool of threads; each tile runs the chosen ISA's tile kernel.
+// to the worker pool (workers.hpp); each tile runs the chosen ISA's tile kernel.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -12,6 +12,7 @@
 #include "dispatch.hpp"
 #include "render_settings.hpp"
 #include "scene.hpp"
+#include "workers.hpp"
 
 namespace raypack {
 namespace detail {
@@ -158,14 +159,7 @@ Status render(const Scene& scene, const Camera& camera, const RenderOptions& opt
     shadow_rays[w] = local;
   };
   const auto start = std::chrono::steady_clock::now();
-  std::vector<std::thread> pool;
-  try {
-    for (unsigned w = 1; w < threads; ++w) pool.emplace_back(worker, w);
-  } catch (const std::system_error&) {
-    // Fewer threads than asked: the work is shared by those that started.
-  }
-  worker(0);
-  for (std::thread& t : pool) t.join();
+  detail::run_workers(threads, worker);
   const auto stop = std::chrono::steady_clock::now();
 
   if (stats != nullptr) {

@@ -17,6 +17,7 @@
 #include <emmintrin.h>  // SSE2: part of the x86-64 baseline, no ISA flag needed
 
 #include "bvh.hpp"
+#include "../workers.hpp"
 
 namespace raypack::detail {
 namespace {
@@ -86,18 +87,7 @@ void for_each_block(std::size_t count, unsigned threads, Fn&& fn) {
     for (std::size_t b; (b = next.fetch_add(1)) < blocks;)
       fn(uint32_t(b * kBlock), uint32_t(std::min(count, (b + 1) * kBlock)), w);
   };
-  const unsigned workers = unsigned(std::min<std::size_t>(threads, blocks));
-  std::vector<std::thread> pool;
-  pool.reserve(workers);
-  for (unsigned w = 1; w < workers; ++w) {
-    try {
-      pool.emplace_back(work, w);
-    } catch (const std::system_error&) {
-      break;  // fewer threads than asked: the others share the blocks
-    }
-  }
-  work(0);
-  for (std::thread& t : pool) t.join();
+  run_workers(unsigned(std::min<std::size_t>(threads, blocks)), work);
 }
 
 /// Bins of one range on each axis, as SSE boxes (x, y, z, unused): the box
@@ -617,17 +607,7 @@ void Builder::build_root(const Range& range) {
       }
     }
   };
-  std::vector<std::thread> pool;
-  const unsigned workers = unsigned(std::min<std::size_t>(threads_, job_count));
-  for (unsigned w = 1; w < workers; ++w) {
-    try {
-      pool.emplace_back(work);
-    } catch (const std::system_error&) {
-      break;  // fewer threads than asked: the others share the jobs
-    }
-  }
-  work();
-  for (std::thread& t : pool) t.join();
+  run_workers(unsigned(std::min<std::size_t>(threads_, job_count)), [&](unsigned) { work(); });
   if (failure) std::rethrow_exception(failure);
   // Splice in child order: leaves and subtrees land where the serial
   // depth-first build puts them.

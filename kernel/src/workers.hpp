@@ -1,0 +1,23 @@
+// Worker threads kept between calls: a render or a build hands its work to
+// them instead of starting threads every time.
+//
+// Measured on the CI machine (2 vCPUs): starting and joining one thread costs
+// 0.1 to 0.3 ms, a tenth of a default-scene frame on two threads.
+#pragma once
+
+#include <functional>
+
+namespace raypack::detail {
+
+/// Calls work(w) for w in [0, n) at the same time, n <= threads: the caller
+/// runs worker 0, the pool's threads the others. Workers that have not
+/// started by the time worker 0 returns are not waited for (work handed out
+/// through a shared counter is done by those that came). Returns once every
+/// call that started has returned. `work` must not throw.
+///
+/// Safe from any thread: a second caller while the pool is busy gets threads
+/// of its own. After fork() the child makes a new pool (the parent's threads
+/// do not exist there).
+void run_workers(unsigned threads, const std::function<void(unsigned)>& work);
+
+}  // namespace raypack::detail
