@@ -360,6 +360,9 @@ Split Builder::find_split_exact(const Range& r) const {
       const double cost = kTraversalCost + double((area.half_area(left.lo, left.hi) * float(i) + right_cost[i]) * inv_area);
       if (cost < best.cost) best = Split{k, int(i), cost, 0};
     }
+    // Two spheres split one way whatever the axis, at the same cost: the
+    // other axes would find the same split (the commonest exact range).
+    if (n == 2) break;
   }
   if (best.axis < 0) best = Split{0, -1, kTraversalCost + double(n)};  // all centroids equal
   return best;
@@ -676,9 +679,14 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
   const float* source[5] = {cx, cy, cz, radius, radius2};
   FloatArray* rows[5] = {&leaves.cx, &leaves.cy, &leaves.cz, &leaves.radius, &leaves.radius2};
   for (FloatArray* row : rows) row->resize(padded);
-  // One pass for all five rows: the five loads of a sphere overlap.
+  // One pass for all five rows, the loads of the sphere 16 places on
+  // prefetched: the scene indices of a tree order are scattered, and the five
+  // loads of a sphere miss the cache together.
+  constexpr uint32_t kAhead = 16;
   for_each_block(padded, threads, [&](uint32_t begin, uint32_t end, unsigned) {
     for (uint32_t j = begin; j < end; ++j) {
+      if (j + kAhead < end)
+        for (int k = 0; k < 5; ++k) __builtin_prefetch(source[k] + leaves.id[j + kAhead]);
       const std::size_t i = std::size_t(leaves.id[j]);
       for (int k = 0; k < 5; ++k) (*rows[k])[j] = source[k][i];
     }
