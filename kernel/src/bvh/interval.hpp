@@ -47,6 +47,7 @@ struct Beam {
   float olo[3], ohi[3], ilo[3], ihi[3], widen[3];
   float tmin;
   bool coherent;  ///< every axis has one direction sign (else interval products lose all culling)
+  bool positive[3];  ///< the sign per axis, when coherent
 };
 
 template <class Lane>
@@ -65,13 +66,20 @@ inline Beam make_beam(const Vec3<Lane>& org, const Vec3<Lane>& inv, const Vec3<L
     b.ihi[k] = reduce_max(select(live, *v[k], -inf));
     b.widen[k] = reduce_max(select(live, *w[k], -inf));
     b.coherent = b.coherent && (b.ilo[k] > 0.f || b.ihi[k] < 0.f);
+    b.positive[k] = b.ilo[k] > 0.f;
   }
   b.tmin = reduce_min(select(live, tmin, inf));
   return b;
 }
 
 /// Bits of the children some ray of the beam may enter within [tmin, tlimit];
-/// `near` gets a lower bound of each child's entry t.
+/// `near` gets a lower bound of each child's entry t. The beam must be
+/// coherent (beam_pays): with one direction sign per axis, the extreme slab
+/// distances come from one plane and one end of the origin interval each.
+/// Along +x, entry is least at the lo plane seen from the largest origin,
+/// (lo - ohi)·inv, and exit greatest at the hi plane from the smallest, and
+/// the reverse along -x. Float rounding is monotonic, so these two products a
+/// plane are exactly the least and greatest of all the interval's products.
 template <class Lane>
 inline uint32_t beam_children(const Beam& b, const detail::BvhNode& node, float tlimit,
                               float near[detail::kBvhWidth]) {
@@ -85,19 +93,12 @@ inline uint32_t beam_children(const Beam& b, const detail::BvhNode& node, float 
   for (std::size_t c = 0; c < node.count; c += CW) {
     C tnear(b.tmin), tfar(tlimit);
     for (int k = 0; k < 3; ++k) {
-      // Offsets of both planes over the origin interval, times the
-      // reciprocal interval: the extreme products bound every ray's slab t.
+      const bool up = b.positive[k];
       const C ilo(b.ilo[k]), ihi(b.ihi[k]);
-      const C l = load<C>(lo[k] + c), h = load<C>(hi[k] + c);
-      const C l0 = l - C(b.ohi[k]), l1 = l - C(b.olo[k]);
-      const C h0 = h - C(b.ohi[k]), h1 = h - C(b.olo[k]);
-      const C lmin = min(min(l0 * ilo, l0 * ihi), min(l1 * ilo, l1 * ihi));
-      const C lmax = max(max(l0 * ilo, l0 * ihi), max(l1 * ilo, l1 * ihi));
-      const C hmin = min(min(h0 * ilo, h0 * ihi), min(h1 * ilo, h1 * ihi));
-      const C hmax = max(max(h0 * ilo, h0 * ihi), max(h1 * ilo, h1 * ihi));
-      // Entry is the nearer plane's t, exit the farther one's.
-      tnear = max(tnear, min(lmin, hmin) - C(b.widen[k]));
-      tfar = min(tfar, max(lmax, hmax) + C(b.widen[k]));
+      const C entry = load<C>((up ? lo[k] : hi[k]) + c) - C(up ? b.ohi[k] : b.olo[k]);
+      const C exit = load<C>((up ? hi[k] : lo[k]) + c) - C(up ? b.olo[k] : b.ohi[k]);
+      tnear = max(tnear, min(entry * ilo, entry * ihi) - C(b.widen[k]));
+      tfar = min(tfar, max(exit * ilo, exit * ihi) + C(b.widen[k]));
     }
     store(tnear, near + c);
     bits |= mask_bits(tnear <= tfar) << c;
