@@ -7,6 +7,7 @@
 // node serves the whole packet; it is conservative, never exact.
 #pragma once
 
+#include <cstddef>
 #include <limits>
 
 #include "../packet.hpp"
@@ -47,7 +48,10 @@ struct Beam {
   float olo[3], ohi[3], ilo[3], ihi[3], widen[3];
   float tmin;
   bool coherent;  ///< every axis has one direction sign (else interval products lose all culling)
-  bool positive[3];  ///< the sign per axis, when coherent
+  // When coherent, per axis: the node row (BvhNode's lo_x, hi_x, lo_y, ...)
+  // and origin bound giving the least entry and the greatest exit.
+  uint32_t entry_row[3], exit_row[3];
+  float entry_org[3], exit_org[3];
 };
 
 template <class Lane>
@@ -66,7 +70,9 @@ inline Beam make_beam(const Vec3<Lane>& org, const Vec3<Lane>& inv, const Vec3<L
     b.ihi[k] = reduce_max(select(live, *v[k], -inf));
     b.widen[k] = reduce_max(select(live, *w[k], -inf));
     b.coherent = b.coherent && (b.ilo[k] > 0.f || b.ihi[k] < 0.f);
-    b.positive[k] = b.ilo[k] > 0.f;
+    const bool up = b.ilo[k] > 0.f;
+    b.entry_row[k] = uint32_t(2 * k) + (up ? 0u : 1u), b.exit_row[k] = uint32_t(2 * k) + (up ? 1u : 0u);
+    b.entry_org[k] = up ? b.ohi[k] : b.olo[k], b.exit_org[k] = up ? b.olo[k] : b.ohi[k];
   }
   b.tmin = reduce_min(select(live, tmin, inf));
   return b;
@@ -87,16 +93,17 @@ inline uint32_t beam_children(const Beam& b, const detail::BvhNode& node, float 
   constexpr std::size_t CW = kWidth<C>;
   using xsimd::max;
   using xsimd::min;
-  const float* lo[3] = {node.lo_x, node.lo_y, node.lo_z};
-  const float* hi[3] = {node.hi_x, node.hi_y, node.hi_z};
+  static_assert(offsetof(detail::BvhNode, hi_x) == detail::kBvhWidth * sizeof(float) &&
+                    offsetof(detail::BvhNode, hi_z) == 5 * detail::kBvhWidth * sizeof(float),
+                "node rows lo_x, hi_x, lo_y, hi_y, lo_z, hi_z, one after the other");
+  const float* rows = node.lo_x;
   uint32_t bits = 0;
   for (std::size_t c = 0; c < node.count; c += CW) {
     C tnear(b.tmin), tfar(tlimit);
     for (int k = 0; k < 3; ++k) {
-      const bool up = b.positive[k];
       const C ilo(b.ilo[k]), ihi(b.ihi[k]);
-      const C entry = load<C>((up ? lo[k] : hi[k]) + c) - C(up ? b.ohi[k] : b.olo[k]);
-      const C exit = load<C>((up ? hi[k] : lo[k]) + c) - C(up ? b.olo[k] : b.ohi[k]);
+      const C entry = load<C>(rows + b.entry_row[k] * detail::kBvhWidth + c) - C(b.entry_org[k]);
+      const C exit = load<C>(rows + b.exit_row[k] * detail::kBvhWidth + c) - C(b.exit_org[k]);
       tnear = max(tnear, min(entry * ilo, entry * ihi) - C(b.widen[k]));
       tfar = min(tfar, max(exit * ilo, exit * ihi) + C(b.widen[k]));
     }
