@@ -62,9 +62,9 @@ struct Tile {
 };
 
 /// Calls fn(tile) for every 16x16 tile of a width x height image on `threads`
-/// threads, as raypack's renderer cuts its images: a thread takes a whole band
-/// of tiles at a time (threads rendering neighbouring tiles share framebuffer
-/// cache lines and slow each other down).
+/// threads, a whole band of tiles at a time, as raypack's renderer does for
+/// the suite's 1024x768 frames (threads rendering neighbouring tiles share
+/// framebuffer cache lines and slow each other down).
 template <class Fn>
 void parallel_tiles(uint32_t width, uint32_t height, unsigned threads, Fn&& fn) {
   constexpr uint32_t kTile = 16;

@@ -2,6 +2,7 @@
 // so back-to-back frames find them awake), one job at a time.
 #include "workers.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -17,10 +18,19 @@
 namespace raypack::detail {
 namespace {
 
-/// How long an idle worker spins before it sleeps on the condition variable.
+/// How long a worker that has just run a job spins before it sleeps on the
+/// condition variable (one woken without a job to take sleeps again at once).
 constexpr auto kSpin = std::chrono::microseconds(200);
-/// Threads the pool keeps at most (more are started per call, as before).
-constexpr unsigned kMaxPoolThreads = 256;
+
+/// Workers a call gets at most: more than a few a core only adds switching.
+unsigned worker_cap() {
+  static const unsigned cap = 4 * std::max(1u, std::thread::hardware_concurrency());
+  return cap;
+}
+
+/// Set on a thread while it runs a job's work, so a nested call never waits
+/// on the pool it is part of (it starts threads of its own instead).
+thread_local bool t_in_job = false;
 
 class Pool {
  public:
@@ -50,7 +60,6 @@ class Pool {
 
  private:
   void grow(unsigned wanted) {
-    wanted = std::min(wanted, kMaxPoolThreads);
     while (threads_.size() < wanted) {
       try {
         threads_.emplace_back([this] { loop(); });
@@ -62,21 +71,28 @@ class Pool {
   }
 
   void loop() {
+    t_in_job = true;  // everything this thread runs is some job's work
     uint64_t seen = generation_.load(std::memory_order_acquire);
+    bool worked = false;
     for (;;) {
-      // Spin a little: the next frame usually comes within microseconds.
-      const auto until = std::chrono::steady_clock::now() + kSpin;
-      while (generation_.load(std::memory_order_acquire) == seen && std::chrono::steady_clock::now() < until)
-        for (int i = 0; i < 64; ++i) _mm_pause();
+      // After a job, spin a little: the next frame usually comes within
+      // microseconds. A thread that found no slot goes straight to sleep.
+      if (worked) {
+        const auto until = std::chrono::steady_clock::now() + kSpin;
+        while (generation_.load(std::memory_order_acquire) == seen && std::chrono::steady_clock::now() < until)
+          for (int i = 0; i < 64; ++i) _mm_pause();
+      }
       std::unique_lock<std::mutex> lock(m_);
       wake_.wait(lock, [&] { return generation_.load(std::memory_order_relaxed) != seen; });
       seen = generation_.load(std::memory_order_relaxed);
+      worked = false;
       if (job_ == nullptr || next_slot_ >= slots_) continue;
       const unsigned w = next_slot_++;
       ++running_;
       const std::function<void(unsigned)>* job = job_;
       lock.unlock();
       (*job)(w);
+      worked = true;
       lock.lock();
       if (--running_ == 0) done_.notify_one();
     }
@@ -92,15 +108,21 @@ class Pool {
   std::vector<std::thread> threads_;
 };
 
-std::mutex g_pool_mutex;
-Pool* g_pool = nullptr;  ///< never freed: its threads may still be waiting at exit
+/// Never freed: its threads may still be waiting at exit. Swapped in without
+/// a lock, so a fork() at any moment leaves the child nothing held.
+std::atomic<Pool*> g_pool{nullptr};
 
 Pool* pool() {
   const pid_t self = getpid();
-  const std::lock_guard<std::mutex> lock(g_pool_mutex);
-  // After fork() the parent's pool has no threads here: leave it, make another.
-  if (g_pool == nullptr || g_pool->owner() != self) g_pool = new (std::nothrow) Pool(self);
-  return g_pool;
+  Pool* p = g_pool.load(std::memory_order_acquire);
+  if (p != nullptr && p->owner() == self) return p;
+  // None yet, or after fork() the parent's, whose threads do not exist here:
+  // leave it and install another (unless another caller just did).
+  Pool* fresh = new (std::nothrow) Pool(self);
+  if (fresh == nullptr) return nullptr;
+  if (g_pool.compare_exchange_strong(p, fresh, std::memory_order_acq_rel)) return fresh;
+  delete fresh;
+  return p != nullptr && p->owner() == self ? p : nullptr;
 }
 
 /// Threads started for this call only: the pool is busy or could not be made.
@@ -119,12 +141,24 @@ void run_own_threads(unsigned threads, const std::function<void(unsigned)>& work
 }  // namespace
 
 void run_workers(unsigned threads, const std::function<void(unsigned)>& work) {
+  threads = std::min(threads, worker_cap());
   if (threads <= 1) {
     work(0);
     return;
   }
+  if (t_in_job) {  // called from inside a job (nested): never wait on the pool
+    run_own_threads(threads, work);
+    return;
+  }
   Pool* p = pool();
-  if (p == nullptr || !p->run(threads, work)) run_own_threads(threads, work);
+  if (p == nullptr) {
+    run_own_threads(threads, work);
+    return;
+  }
+  t_in_job = true;
+  const bool ran = p->run(threads, work);
+  t_in_job = false;
+  if (!ran) run_own_threads(threads, work);
 }
 
 }  // namespace raypack::detail

@@ -9,15 +9,16 @@
 
 namespace raypack::detail {
 
-/// Calls work(w) for w in [0, n) at the same time, n <= threads: the caller
+/// Calls work(w) for w in [0, n) at the same time, n <= threads (and at most
+/// four a core): the caller
 /// runs worker 0, the pool's threads the others. Workers that have not
 /// started by the time worker 0 returns are not waited for (work handed out
 /// through a shared counter is done by those that came). Returns once every
 /// call that started has returned. `work` must not throw.
 ///
-/// Safe from any thread: a second caller while the pool is busy gets threads
-/// of its own. After fork() the child makes a new pool (the parent's threads
-/// do not exist there).
+/// Safe from any thread: a second caller while the pool is busy, or a call
+/// made from inside a job, gets threads of its own. After fork() the child
+/// makes a new pool (the parent's threads do not exist there).
 void run_workers(unsigned threads, const std::function<void(unsigned)>& work);
 
 }  // namespace raypack::detail
