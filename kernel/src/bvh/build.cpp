@@ -90,55 +90,6 @@ void for_each_block(std::size_t count, unsigned threads, Fn&& fn) {
   run_workers(unsigned(std::min<std::size_t>(threads, blocks)), work);
 }
 
-/// Bins of one range on each axis, as SSE boxes (x, y, z, unused): the box
-/// of the spheres in each bin, the box of their doubled centroids (so a
-/// split's two sides get their bounds from the bins, not from another pass)
-/// and how many there are. Filling them is the hot loop of the build.
-struct Bins {
-  Bins(int bins, const float (&centroid_lo)[3], const float (&scale)[3])
-      : nb(bins),
-        cmin(_mm_setr_ps(centroid_lo[0], centroid_lo[1], centroid_lo[2], 0.f)),
-        cscale(_mm_setr_ps(scale[0], scale[1], scale[2], 0.f)),
-        top(_mm_set1_ps(float(bins - 1))) {
-    const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
-    const __m128 ninf = _mm_sub_ps(_mm_setzero_ps(), inf);
-    for (int k = 0; k < 3; ++k)
-      for (int b = 0; b < nb; ++b) lo[k][b] = clo[k][b] = inf, hi[k][b] = chi[k][b] = ninf, count[k][b] = 0;
-  }
-  void add(const Prim* first, const Prim* last) {
-    for (const Prim* p = first; p != last; ++p) {
-      const __m128 plo = p->lo4(), phi = p->hi4();
-      // Clamp in float before converting, exactly as apply_split() does: NaN
-      // and negative go to bin 0, anything past the top (inf included) to nb - 1.
-      const __m128 c = _mm_add_ps(plo, phi);  // the same sum centroid2() makes
-      const __m128 v = _mm_mul_ps(_mm_sub_ps(c, cmin), cscale);
-      const __m128i bin = _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(v, _mm_setzero_ps()), top));
-      alignas(16) int32_t b[4];
-      _mm_store_si128(reinterpret_cast<__m128i*>(b), bin);
-      for (int k = 0; k < 3; ++k) {
-        lo[k][b[k]] = _mm_min_ps(lo[k][b[k]], plo);
-        hi[k][b[k]] = _mm_max_ps(hi[k][b[k]], phi);
-        clo[k][b[k]] = _mm_min_ps(clo[k][b[k]], c);
-        chi[k][b[k]] = _mm_max_ps(chi[k][b[k]], c);
-        ++count[k][b[k]];
-      }
-    }
-  }
-  void merge(const Bins& o) {
-    for (int k = 0; k < 3; ++k)
-      for (int b = 0; b < nb; ++b) {
-        lo[k][b] = _mm_min_ps(lo[k][b], o.lo[k][b]), hi[k][b] = _mm_max_ps(hi[k][b], o.hi[k][b]);
-        clo[k][b] = _mm_min_ps(clo[k][b], o.clo[k][b]), chi[k][b] = _mm_max_ps(chi[k][b], o.chi[k][b]);
-        count[k][b] += o.count[k][b];
-      }
-  }
-
-  int nb;
-  __m128 cmin, cscale, top;
-  __m128 lo[3][kBins], hi[3][kBins], clo[3][kBins], chi[3][kBins];
-  uint32_t count[3][kBins];
-};
-
 /// Ranges this small are split exactly (every cut between the spheres sorted
 /// by centroid) rather than binned: cheaper than a bin sweep, and never worse.
 constexpr uint32_t kExactSplit = 8;
@@ -174,10 +125,14 @@ struct Bounds {
   __m128 lo = _mm_set1_ps(std::numeric_limits<float>::infinity());
   __m128 hi = _mm_sub_ps(_mm_setzero_ps(), _mm_set1_ps(std::numeric_limits<float>::infinity()));
   __m128 clo = lo, chi = hi;
-  void grow(__m128 plo, __m128 phi) {
-    const __m128 c = _mm_add_ps(plo, phi);  // the same sum centroid2() makes
+  void grow(__m128 plo, __m128 phi) { grow(plo, phi, _mm_add_ps(plo, phi)); }  // the sum centroid2() makes
+  void grow(__m128 plo, __m128 phi, __m128 c) {
     lo = _mm_min_ps(lo, plo), hi = _mm_max_ps(hi, phi);
     clo = _mm_min_ps(clo, c), chi = _mm_max_ps(chi, c);
+  }
+  void grow(const Bounds& o) {
+    lo = _mm_min_ps(lo, o.lo), hi = _mm_max_ps(hi, o.hi);
+    clo = _mm_min_ps(clo, o.clo), chi = _mm_max_ps(chi, o.chi);
   }
   void store(Range& r) const {
     alignas(16) float v[4][4];
@@ -187,6 +142,47 @@ struct Bounds {
       r.centroids.lo[k] = v[2][k], r.centroids.hi[k] = v[3][k];
     }
   }
+};
+
+/// Bins of one range on each axis, as SSE boxes (x, y, z, unused): the box
+/// of the spheres in each bin, the box of their doubled centroids (so a
+/// split's two sides get their bounds from the bins, not from another pass)
+/// and how many there are. Filling them is the hot loop of the build; a bin's
+/// four boxes sit together, so each axis needs one address.
+struct Bins {
+  Bins(int bins, const float (&centroid_lo)[3], const float (&scale)[3])
+      : nb(bins),
+        cmin(_mm_setr_ps(centroid_lo[0], centroid_lo[1], centroid_lo[2], 0.f)),
+        cscale(_mm_setr_ps(scale[0], scale[1], scale[2], 0.f)),
+        top(_mm_set1_ps(float(bins - 1))) {
+    for (int k = 0; k < 3; ++k)
+      for (int b = 0; b < nb; ++b) count[k][b] = 0;
+  }
+  void add(const Prim* first, const Prim* last) {
+    for (const Prim* p = first; p != last; ++p) {
+      const __m128 plo = p->lo4(), phi = p->hi4();
+      // Clamp in float before converting, exactly as apply_split() does: NaN
+      // and negative go to bin 0, anything past the top (inf included) to nb - 1.
+      const __m128 c = _mm_add_ps(plo, phi);  // the same sum centroid2() makes
+      const __m128 v = _mm_mul_ps(_mm_sub_ps(c, cmin), cscale);
+      const __m128i bin = _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(v, _mm_setzero_ps()), top));
+      alignas(16) int32_t b[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(b), bin);
+      for (int k = 0; k < 3; ++k) {
+        box[k][b[k]].grow(plo, phi, c);
+        ++count[k][b[k]];
+      }
+    }
+  }
+  void merge(const Bins& o) {
+    for (int k = 0; k < 3; ++k)
+      for (int b = 0; b < nb; ++b) box[k][b].grow(o.box[k][b]), count[k][b] += o.count[k][b];
+  }
+
+  int nb;
+  __m128 cmin, cscale, top;
+  Bounds box[3][kBins];
+  uint32_t count[3][kBins];
 };
 
 /// How a range splits: bins [0, bin) of `axis` go left, or with bins == 0 the
@@ -400,10 +396,7 @@ Split Builder::find_split(const Range& r, std::size_t depth) const {
   }
   const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
   const __m128 ninf = _mm_sub_ps(_mm_setzero_ps(), inf);
-  const auto& bin_lo = bins.lo;
-  const auto& bin_hi = bins.hi;
-  const auto& bin_clo = bins.clo;
-  const auto& bin_chi = bins.chi;
+  const auto& bin = bins.box;
   const auto& bin_count = bins.count;
   const AreaScale area(r.box);
   const float inv_area = 1.f / std::max(area.half_area(r.box), std::numeric_limits<float>::min());
@@ -413,14 +406,14 @@ Split Builder::find_split(const Range& r, std::size_t depth) const {
     __m128 acc_lo = inf, acc_hi = ninf;
     uint32_t n = 0;
     for (int b = nb - 1; b > 0; --b) {
-      acc_lo = _mm_min_ps(acc_lo, bin_lo[k][b]), acc_hi = _mm_max_ps(acc_hi, bin_hi[k][b]);
+      acc_lo = _mm_min_ps(acc_lo, bin[k][b].lo), acc_hi = _mm_max_ps(acc_hi, bin[k][b].hi);
       n += bin_count[k][b];
       right_cost[b] = n == 0 ? 0.f : area.half_area(acc_lo, acc_hi) * float(n);
     }
     acc_lo = inf, acc_hi = ninf;
     uint32_t nl = 0;
     for (int b = 1; b < nb; ++b) {
-      acc_lo = _mm_min_ps(acc_lo, bin_lo[k][b - 1]), acc_hi = _mm_max_ps(acc_hi, bin_hi[k][b - 1]);
+      acc_lo = _mm_min_ps(acc_lo, bin[k][b - 1].lo), acc_hi = _mm_max_ps(acc_hi, bin[k][b - 1].hi);
       nl += bin_count[k][b - 1];
       if (nl == 0 || nl == r.size()) continue;
       const double cost = kTraversalCost + double((area.half_area(acc_lo, acc_hi) * float(nl) + right_cost[b]) * inv_area);
@@ -429,10 +422,7 @@ Split Builder::find_split(const Range& r, std::size_t depth) const {
   }
   if (best.axis < 0) return Split{0, -1, kTraversalCost + double(r.size())};  // all centroids equal
   for (int b = 0; b < nb; ++b) {
-    Bounds& side = b < best.bin ? best.left : best.right;
-    const int k = best.axis;
-    side.lo = _mm_min_ps(side.lo, bin_lo[k][b]), side.hi = _mm_max_ps(side.hi, bin_hi[k][b]);
-    side.clo = _mm_min_ps(side.clo, bin_clo[k][b]), side.chi = _mm_max_ps(side.chi, bin_chi[k][b]);
+    (b < best.bin ? best.left : best.right).grow(bin[best.axis][b]);
   }
   return best;
 }
