@@ -18,9 +18,11 @@ struct PreciseMethod {
   /// Its t is already from double steps: no refinement after the nearest hit (refine.hpp).
   static constexpr bool kRefinesInDouble = false;
 
+  /// The float prefilter is forced inline (as stable's test is): out of
+  /// line, every shadow packet's test of every sphere was a call.
   template <class Lane>
-  static MaskOf<Lane> intersect(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
-                                const Lane& tmax, Lane& t) {
+  RAYPACK_HOT_INLINE static MaskOf<Lane> intersect(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
+                                                    const Lane& tmax, Lane& t) {
     // Conservative float prefilter: the float discriminant's rounding error is
     // below 2^-18·(|f|² + r²) (plus a floor for denormals); only lanes beyond
     // that are sure misses. Where |f|² could overflow it passes every lane.
