@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <vector>
 
 #include "scene.hpp"
 #include "scenes/scene_desc.hpp"
@@ -52,6 +53,21 @@ TEST(BvhBuild, SameTreeForAnyThreadCount) {
                        desc.name + ", " + std::to_string(threads) + " threads against 1");
     }
   }
+}
+
+// A range a million million million times longer than it is thick: the
+// SAH's areas must not underflow to 0 (every split would cost the same, and
+// the tree would go 17 levels deep with one sphere a leaf; it is 6).
+TEST(BvhBuild, ThinLineSceneKeepsItsSah) {
+  const std::size_t n = 300000;
+  std::vector<float> cx(n), cy(n, 0.f), cz(n, 0.f), radius(n, 1e-18f);
+  for (std::size_t i = 0; i < n; ++i) cx[i] = -1e30f + 2e30f * float((i * 7919) % n) / float(n);
+  Scene scene;
+  ASSERT_TRUE(scene.add_spheres(n, cx.data(), cy.data(), cz.data(), radius.data()).ok());
+  ASSERT_TRUE(scene.commit(1).ok());
+  const detail::Bvh& bvh = *scene.data().bvh;
+  EXPECT_LE(bvh.depth, 8u);
+  EXPECT_EQ(bvh.spheres.count, n);
 }
 
 TEST(BvhBuild, EverySphereOnceInTheLeaves) {

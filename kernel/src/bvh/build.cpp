@@ -105,9 +105,14 @@ class AreaScale {
     const float inv = widest > 0.f ? 1.f / widest : 1.f;
     half_ = _mm_setr_ps(0.5f, 0.5f, 0.5f, 0.f);  // lane 3 (a prim's id bits) drops out
     inv_ = _mm_setr_ps(inv, inv, inv, 0.f);
+    floor_ = _mm_setr_ps(0x1p-40f, 0x1p-40f, 0x1p-40f, 0.f);
   }
+  /// Extents below 2^-40 of the widest count as 2^-40: in a range far longer
+  /// than it is thick (spheres of radius 1e-18 along a line 1e30 long) the
+  /// products would underflow to 0, every split would cost the same, and no
+  /// leaf would hold more than one sphere. NaN (an infinite box) stays NaN.
   float half_area(__m128 lo, __m128 hi) const {
-    const __m128 d = _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(hi, half_), _mm_mul_ps(lo, half_)), inv_);
+    const __m128 d = _mm_max_ps(floor_, _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(hi, half_), _mm_mul_ps(lo, half_)), inv_));
     const __m128 p = _mm_mul_ps(d, _mm_shuffle_ps(d, d, _MM_SHUFFLE(3, 0, 2, 1)));  // xy, yz, zx, 0
     const __m128 s = _mm_add_ss(p, _mm_shuffle_ps(p, p, _MM_SHUFFLE(3, 3, 3, 1)));
     return _mm_cvtss_f32(_mm_add_ss(s, _mm_movehl_ps(p, p)));
@@ -117,7 +122,7 @@ class AreaScale {
   }
 
  private:
-  __m128 half_, inv_;
+  __m128 half_, inv_, floor_;
 };
 
 /// Bounds being grown: the box and the box of doubled centroids, as SSE rows.
