@@ -43,9 +43,12 @@ void bm_textbook_render(benchmark::State& state, std::string scene_name, unsigne
 constexpr embree::Api kApis[] = {embree::Api::One, embree::Api::Eight, embree::Api::Sixteen};
 
 /// One Embree scene per (scene, thread count): the device's thread count is the run's.
-const embree::EmbreeScene& embree_scene(const std::string& scene_name, unsigned threads) {
+std::map<std::string, std::unique_ptr<embree::EmbreeScene>>& embree_cache() {
   static std::map<std::string, std::unique_ptr<embree::EmbreeScene>> cache;
-  auto& slot = cache[scene_name + "/" + std::to_string(threads)];
+  return cache;
+}
+const embree::EmbreeScene& embree_scene(const std::string& scene_name, unsigned threads) {
+  auto& slot = embree_cache()[scene_name + "/" + std::to_string(threads)];
   if (!slot) slot = std::make_unique<embree::EmbreeScene>(baseline_desc(bench_scene(scene_name), "embree"), threads);
   return *slot;
 }
@@ -119,6 +122,10 @@ void bm_embree_occlude(benchmark::State& state, std::string scene_name, embree::
 /// Embree's scene build on a device of `threads` threads: the vertex buffer
 /// filled and rtcCommitScene, as EmbreeScene times it.
 void bm_embree_build(benchmark::State& state, std::string scene_name, unsigned threads) {
+  // Measured: while a device of more threads is alive, a threads=1 device's
+  // rtcCommitScene runs on those threads too (the suite's one- and two-thread
+  // builds took the same time). The cached scenes go before any build.
+  embree_cache().clear();
   const tools::SceneDesc& desc = bench_scene_desc(scene_name);
   for (auto _ : state) {
     const embree::EmbreeScene e(desc, threads);
