@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -127,18 +126,18 @@ Status render(const Scene& scene, const Camera& camera, const RenderOptions& opt
   const uint32_t tiles_x = (frame.width + detail::kTileSize - 1) / detail::kTileSize;
   const uint32_t tiles_y = (frame.height + detail::kTileSize - 1) / detail::kTileSize;
   const uint64_t tile_count = uint64_t(tiles_x) * tiles_y;
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  unsigned threads = options.threads != 0 ? options.threads : cores;
+  unsigned threads = options.threads != 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  threads = std::min(threads, detail::max_workers());
   // Workers take runs of consecutive tiles (row-major): a whole band of tiles
   // when there are bands enough for 8 runs a thread. Threads that write into
   // one cache line slow each other down: with single 16x16 tiles handed out
   // in turn, neighbouring tiles share a line of the framebuffer at every
   // row, and two threads rendered the default scene slower than one.
-  const uint64_t runs_wanted = uint64_t(std::min(threads, 1024u)) * 8;
+  const uint64_t runs_wanted = uint64_t(threads) * 8;
   const uint64_t run = tiles_y >= runs_wanted ? tiles_x : std::max<uint64_t>(1, tile_count / runs_wanted);
   const uint64_t run_count = (tile_count + run - 1) / run;
-  // More workers than runs, or than a few per core, only costs thread starts.
-  threads = unsigned(std::min<uint64_t>({threads, run_count, uint64_t(cores) * 4, 1024}));
+  // More workers than runs only costs thread starts.
+  threads = unsigned(std::min<uint64_t>(threads, run_count));
 
   // Runs are handed out by an atomic counter; every pixel is computed by the
   // same code whichever thread takes its tile, so the image does not depend

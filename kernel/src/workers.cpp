@@ -22,12 +22,6 @@ namespace {
 /// condition variable (one woken without a job to take sleeps again at once).
 constexpr auto kSpin = std::chrono::microseconds(200);
 
-/// Workers a call gets at most: more than a few a core only adds switching.
-unsigned worker_cap() {
-  static const unsigned cap = 4 * std::max(1u, std::thread::hardware_concurrency());
-  return cap;
-}
-
 /// Set on a thread while it runs a job's work, so a nested call never waits
 /// on the pool it is part of (it starts threads of its own instead).
 thread_local bool t_in_job = false;
@@ -45,7 +39,7 @@ class Pool {
     {
       const std::lock_guard<std::mutex> lock(m_);
       job_ = &work;
-      slots_ = std::min<unsigned>(threads, unsigned(threads_.size()) + 1);
+      slots_ = std::min(threads, started_ + 1);
       next_slot_ = 1;
       generation_.fetch_add(1, std::memory_order_release);
     }
@@ -60,13 +54,12 @@ class Pool {
 
  private:
   void grow(unsigned wanted) {
-    while (threads_.size() < wanted) {
+    for (; started_ < wanted; ++started_) {
       try {
-        threads_.emplace_back([this] { loop(); });
+        std::thread([this] { loop(); }).detach();  // the pool lives until the process ends
       } catch (const std::system_error&) {
         return;  // fewer threads: the job runs on those there are
       }
-      threads_.back().detach();  // the pool lives until the process ends
     }
   }
 
@@ -105,7 +98,7 @@ class Pool {
   std::atomic<uint64_t> generation_{0};
   const std::function<void(unsigned)>* job_ = nullptr;
   unsigned slots_ = 0, next_slot_ = 0, running_ = 0;
-  std::vector<std::thread> threads_;
+  unsigned started_ = 0;  ///< threads started (only run() grows it, holding busy_)
 };
 
 /// Never freed: its threads may still be waiting at exit. Swapped in without
@@ -140,8 +133,13 @@ void run_own_threads(unsigned threads, const std::function<void(unsigned)>& work
 
 }  // namespace
 
+unsigned max_workers() {
+  static const unsigned cap = std::min(1024u, 4 * std::max(1u, std::thread::hardware_concurrency()));
+  return cap;
+}
+
 void run_workers(unsigned threads, const std::function<void(unsigned)>& work) {
-  threads = std::min(threads, worker_cap());
+  threads = std::min(threads, max_workers());
   if (threads <= 1) {
     work(0);
     return;

@@ -10,7 +10,7 @@
 namespace raypack::detail {
 
 /// Calls work(w) for w in [0, n) at the same time, n <= threads (and at most
-/// four a core): the caller
+/// max_workers()): the caller
 /// runs worker 0, the pool's threads the others. Workers that have not
 /// started by the time worker 0 returns are not waited for (work handed out
 /// through a shared counter is done by those that came). Returns once every
@@ -20,5 +20,9 @@ namespace raypack::detail {
 /// made from inside a job, gets threads of its own. After fork() the child
 /// makes a new pool (the parent's threads do not exist there).
 void run_workers(unsigned threads, const std::function<void(unsigned)>& work);
+
+/// The most workers a call gets: four a core (more only adds switching), at
+/// most 1024.
+unsigned max_workers();
 
 }  // namespace raypack::detail

@@ -3,72 +3,31 @@
 // would rather be a leaf (as Embree's BVH8 builders do). The root's subtrees
 // are built on worker threads, each into its own arrays, and spliced in child
 // order: exactly the serial depth-first layout, so the tree depends only on
-// the spheres, never on the thread count.
+// the spheres, never on the thread count. The SAH's own pieces (bounds, bins,
+// areas, the exact split of small ranges) are in sah.hpp.
 #include <algorithm>
 #include <atomic>
-#include <cmath>
 #include <cstring>
 #include <exception>
 #include <limits>
 #include <mutex>
-#include <system_error>
 #include <thread>
 
 #include <emmintrin.h>  // SSE2: part of the x86-64 baseline, no ISA flag needed
 
 #include "bvh.hpp"
+#include "sah.hpp"
 #include "../workers.hpp"
 
 namespace raypack::detail {
 namespace {
 
-constexpr int kBins = 16;
-/// SAH cost of one box test relative to one sphere test. A node tests its 8
-/// boxes in one go, so a child costs much less than a binary node would.
-constexpr float kTraversalCost = 0.6f;
+using namespace sah;
+
 /// Past this node depth splits are object medians, which bound the depth.
 constexpr std::size_t kSahDepthLimit = 48;
 /// Leaves this small are not split further just to fill a node's free slots.
 constexpr uint32_t kSlotLeaf = 2;
-
-/// A sphere during the build: its outward-rounded box and scene index.
-struct Prim {
-  float lo[3];
-  uint32_t id;
-  float hi[3];
-  float pad;
-  /// Twice the box centre (lo + hi): binning only needs an order.
-  float centroid2(int axis) const { return lo[axis] + hi[axis]; }
-  /// The corners as SSE rows (x, y, z, 0). Lane 3 of `lo` is cleared: the
-  /// id's bits read as a float are a denormal, and arithmetic on denormals
-  /// is slow (it made the whole build a third slower).
-  __m128 lo4() const { return _mm_and_ps(_mm_loadu_ps(lo), _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0))); }
-  __m128 hi4() const { return _mm_loadu_ps(hi); }
-};
-
-struct Box {
-  float lo[3] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
-                 std::numeric_limits<float>::infinity()};
-  float hi[3] = {-std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
-                 -std::numeric_limits<float>::infinity()};
-  void grow(const float* plo, const float* phi) {
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], plo[k]), hi[k] = std::max(hi[k], phi[k]);
-  }
-  void grow(const Box& b) { grow(b.lo, b.hi); }
-  void grow_point(int k, float v) { lo[k] = std::min(lo[k], v), hi[k] = std::max(hi[k], v); }
-  /// Half the surface area, in double: huge boxes must not overflow to inf.
-  double half_area() const {
-    const double x = double(hi[0]) - lo[0], y = double(hi[1]) - lo[1], z = double(hi[2]) - lo[2];
-    return x * y + y * z + z * x;
-  }
-};
-
-/// A range of prims with its box and the bounds of its centroids.
-struct Range {
-  uint32_t begin, end;
-  Box box, centroids;
-  uint32_t size() const { return end - begin; }
-};
 
 /// With several threads, ranges of at least kBlockedRange spheres are binned
 /// and partitioned in blocks of kBlock, on all of them. The bins are exact
@@ -89,119 +48,6 @@ void for_each_block(std::size_t count, unsigned threads, Fn&& fn) {
   };
   run_workers(unsigned(std::min<std::size_t>(threads, blocks)), work);
 }
-
-/// Ranges this small are split exactly (every cut between the spheres sorted
-/// by centroid) rather than binned: cheaper than a bin sweep, and never worse.
-constexpr uint32_t kExactSplit = 8;
-
-/// Half surface areas in float for the SAH sweeps, scaled by one factor per
-/// range (only ratios of areas within a range matter): extents are halved
-/// before they are scaled, so no box of finite floats overflows.
-class AreaScale {
- public:
-  explicit AreaScale(const Box& box) {
-    float widest = 0.f;
-    for (int k = 0; k < 3; ++k) widest = std::max(widest, box.hi[k] * 0.5f - box.lo[k] * 0.5f);
-    const float inv = widest > 0.f ? 1.f / widest : 1.f;
-    half_ = _mm_setr_ps(0.5f, 0.5f, 0.5f, 0.f);  // lane 3 (a prim's id bits) drops out
-    inv_ = _mm_setr_ps(inv, inv, inv, 0.f);
-    floor_ = _mm_setr_ps(0x1p-40f, 0x1p-40f, 0x1p-40f, 0.f);
-  }
-  /// Extents below 2^-40 of the widest count as 2^-40: in a range far longer
-  /// than it is thick (spheres of radius 1e-18 along a line 1e30 long) the
-  /// products would underflow to 0, every split would cost the same, and no
-  /// leaf would hold more than one sphere. NaN (an infinite box) stays NaN.
-  float half_area(__m128 lo, __m128 hi) const {
-    const __m128 d = _mm_max_ps(floor_, _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(hi, half_), _mm_mul_ps(lo, half_)), inv_));
-    const __m128 p = _mm_mul_ps(d, _mm_shuffle_ps(d, d, _MM_SHUFFLE(3, 0, 2, 1)));  // xy, yz, zx, 0
-    const __m128 s = _mm_add_ss(p, _mm_shuffle_ps(p, p, _MM_SHUFFLE(3, 3, 3, 1)));
-    return _mm_cvtss_f32(_mm_add_ss(s, _mm_movehl_ps(p, p)));
-  }
-  float half_area(const Box& b) const {
-    return half_area(_mm_setr_ps(b.lo[0], b.lo[1], b.lo[2], 0.f), _mm_setr_ps(b.hi[0], b.hi[1], b.hi[2], 0.f));
-  }
-
- private:
-  __m128 half_, inv_, floor_;
-};
-
-/// Bounds being grown: the box and the box of doubled centroids, as SSE rows.
-struct Bounds {
-  __m128 lo = _mm_set1_ps(std::numeric_limits<float>::infinity());
-  __m128 hi = _mm_sub_ps(_mm_setzero_ps(), _mm_set1_ps(std::numeric_limits<float>::infinity()));
-  __m128 clo = lo, chi = hi;
-  void grow(__m128 plo, __m128 phi) { grow(plo, phi, _mm_add_ps(plo, phi)); }  // the sum centroid2() makes
-  void grow(__m128 plo, __m128 phi, __m128 c) {
-    lo = _mm_min_ps(lo, plo), hi = _mm_max_ps(hi, phi);
-    clo = _mm_min_ps(clo, c), chi = _mm_max_ps(chi, c);
-  }
-  void grow(const Bounds& o) {
-    lo = _mm_min_ps(lo, o.lo), hi = _mm_max_ps(hi, o.hi);
-    clo = _mm_min_ps(clo, o.clo), chi = _mm_max_ps(chi, o.chi);
-  }
-  void store(Range& r) const {
-    alignas(16) float v[4][4];
-    _mm_store_ps(v[0], lo), _mm_store_ps(v[1], hi), _mm_store_ps(v[2], clo), _mm_store_ps(v[3], chi);
-    for (int k = 0; k < 3; ++k) {
-      r.box.lo[k] = v[0][k], r.box.hi[k] = v[1][k];
-      r.centroids.lo[k] = v[2][k], r.centroids.hi[k] = v[3][k];
-    }
-  }
-};
-
-/// Bins of one range on each axis, as SSE boxes (x, y, z, unused): the box
-/// of the spheres in each bin, the box of their doubled centroids (so a
-/// split's two sides get their bounds from the bins, not from another pass)
-/// and how many there are. Filling them is the hot loop of the build; a bin's
-/// four boxes sit together, so each axis needs one address.
-struct Bins {
-  Bins(int bins, const float (&centroid_lo)[3], const float (&scale)[3])
-      : nb(bins),
-        cmin(_mm_setr_ps(centroid_lo[0], centroid_lo[1], centroid_lo[2], 0.f)),
-        cscale(_mm_setr_ps(scale[0], scale[1], scale[2], 0.f)),
-        top(_mm_set1_ps(float(bins - 1))) {
-    for (int k = 0; k < 3; ++k)
-      for (int b = 0; b < nb; ++b) count[k][b] = 0;
-  }
-  void add(const Prim* first, const Prim* last) {
-    for (const Prim* p = first; p != last; ++p) {
-      const __m128 plo = p->lo4(), phi = p->hi4();
-      // Clamp in float before converting, exactly as apply_split() does: NaN
-      // and negative go to bin 0, anything past the top (inf included) to nb - 1.
-      const __m128 c = _mm_add_ps(plo, phi);  // the same sum centroid2() makes
-      const __m128 v = _mm_mul_ps(_mm_sub_ps(c, cmin), cscale);
-      const __m128i bin = _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(v, _mm_setzero_ps()), top));
-      alignas(16) int32_t b[4];
-      _mm_store_si128(reinterpret_cast<__m128i*>(b), bin);
-      for (int k = 0; k < 3; ++k) {
-        box[k][b[k]].grow(plo, phi, c);
-        ++count[k][b[k]];
-      }
-    }
-  }
-  void merge(const Bins& o) {
-    for (int k = 0; k < 3; ++k)
-      for (int b = 0; b < nb; ++b) box[k][b].grow(o.box[k][b]), count[k][b] += o.count[k][b];
-  }
-
-  int nb;
-  __m128 cmin, cscale, top;
-  Bounds box[3][kBins];
-  uint32_t count[3][kBins];
-};
-
-/// How a range splits: bins [0, bin) of `axis` go left, or with bins == 0 the
-/// first `bin` spheres in centroid order; bin < 0 is an object median.
-/// axis < 0: no split found.
-struct Split {
-  Split() = default;
-  Split(int axis_, int bin_, double cost_, int bins_ = kBins) : axis(axis_), bin(bin_), cost(cost_), bins(bins_) {}
-  int axis = -1;
-  int bin = 0;
-  double cost = std::numeric_limits<double>::infinity();  ///< relative to the range's area
-  int bins = kBins;  ///< how many bins the range was cut into (0: sorted, exact)
-  Bounds left, right;  ///< of the two sides, for a binned split (from its bins)
-};
 
 class Builder {
  public:
@@ -245,12 +91,16 @@ class Builder {
     for (uint32_t i = r.begin; i < r.end; ++i) b.grow(prims_[i].lo4(), prims_[i].hi4());
     b.store(r);
   }
-  /// Orders a small range by doubled centroid on `axis`, ties by scene index.
-  void sort_small(const Range& r, int axis, uint32_t* order) const;
 
   Split find_split(const Range& r, std::size_t depth) const;
-  Split find_split_exact(const Range& r) const;
   void apply_split(const Range& r, const Split& s, Range& left, Range& right);
+  /// Partitions a range in place, spheres where goes_left(prim) first; returns
+  /// where the right side starts.
+  template <class Left>
+  uint32_t partition_in_place(const Range& r, const Left& goes_left);
+  /// The same in blocks on the builder's threads, through the scratch.
+  template <class Left>
+  uint32_t partition_blocked(const Range& r, const Left& goes_left);
   Child make_child(const Range& range, std::size_t depth) {
     const Range r = drop_duplicates(range);
     Child c{r, find_split(r, depth), false};
@@ -307,68 +157,6 @@ class Builder {
   unsigned threads_;  ///< for blocked ranges: the root's builder has them all, subtrees' one
 };
 
-void Builder::sort_small(const Range& r, int axis, uint32_t* order) const {
-  // Each sphere's place is the number of spheres before it, counted 8 at a
-  // time in SSE: no data-dependent branch (an insertion sort mispredicted
-  // about once a sphere). Unused slots hold NaN keys, which nothing precedes.
-  static constexpr auto kBitCount = [] {
-    struct Table { uint8_t v[256]; } t{};
-    for (int i = 0; i < 256; ++i) t.v[i] = uint8_t((i & 1) + (i >> 1 & 1) + (i >> 2 & 1) + (i >> 3 & 1) + (i >> 4 & 1) + (i >> 5 & 1) + (i >> 6 & 1) + (i >> 7 & 1));
-    return t;
-  }();
-  static_assert(kExactSplit == 8, "sort_small compares 8 keys in two SSE rows");
-  const uint32_t n = r.size();
-  alignas(16) float key[8];
-  alignas(16) int32_t id[8];
-  for (uint32_t i = 0; i < 8; ++i) {
-    key[i] = i < n ? prims_[r.begin + i].centroid2(axis) : std::numeric_limits<float>::quiet_NaN();
-    id[i] = i < n ? int32_t(prims_[r.begin + i].id) : 0;  // ids fit: count <= BvhRef::kFirstMask
-  }
-  const __m128 k0 = _mm_load_ps(key), k1 = _mm_load_ps(key + 4);
-  const __m128i i0 = _mm_load_si128(reinterpret_cast<const __m128i*>(id));
-  const __m128i i1 = _mm_load_si128(reinterpret_cast<const __m128i*>(id + 4));
-  for (uint32_t i = 0; i < n; ++i) {
-    const __m128 ki = _mm_set1_ps(key[i]);
-    const __m128i ii = _mm_set1_epi32(id[i]);
-    auto before = [&](__m128 kj, __m128i ij) {
-      const __m128 tie = _mm_and_ps(_mm_cmpeq_ps(kj, ki), _mm_castsi128_ps(_mm_cmplt_epi32(ij, ii)));
-      return _mm_movemask_ps(_mm_or_ps(_mm_cmplt_ps(kj, ki), tie));
-    };
-    order[kBitCount.v[before(k0, i0) | before(k1, i1) << 4]] = i;
-  }
-}
-
-Split Builder::find_split_exact(const Range& r) const {
-  const uint32_t n = r.size();
-  const AreaScale area(r.box);
-  const float inv_area = 1.f / std::max(area.half_area(r.box), std::numeric_limits<float>::min());
-  Split best;
-  for (int k = 0; k < 3; ++k) {
-    if (r.centroids.lo[k] == r.centroids.hi[k]) continue;
-    uint32_t order[kExactSplit];
-    sort_small(r, k, order);
-    float right_cost[kExactSplit];
-    Bounds right;
-    for (uint32_t i = n - 1; i > 0; --i) {
-      const Prim& p = prims_[r.begin + order[i]];
-      right.grow(p.lo4(), p.hi4());
-      right_cost[i] = area.half_area(right.lo, right.hi) * float(n - i);
-    }
-    Bounds left;
-    for (uint32_t i = 1; i < n; ++i) {
-      const Prim& p = prims_[r.begin + order[i - 1]];
-      left.grow(p.lo4(), p.hi4());
-      const double cost = kTraversalCost + double((area.half_area(left.lo, left.hi) * float(i) + right_cost[i]) * inv_area);
-      if (cost < best.cost) best = Split{k, int(i), cost, 0};
-    }
-    // Two spheres split one way whatever the axis, at the same cost: the
-    // other axes would find the same split (the commonest exact range).
-    if (n == 2) break;
-  }
-  if (best.axis < 0) best = Split{0, -1, kTraversalCost + double(n)};  // all centroids equal
-  return best;
-}
-
 Split Builder::find_split(const Range& r, std::size_t depth) const {
   Split best;
   if (r.size() < 2) return best;
@@ -379,7 +167,7 @@ Split Builder::find_split(const Range& r, std::size_t depth) const {
       if (r.centroids.hi[k] - r.centroids.lo[k] > r.centroids.hi[axis] - r.centroids.lo[axis]) axis = k;
     return Split{axis, -1, kTraversalCost + double(r.size())};
   }
-  if (r.size() <= kExactSplit) return find_split_exact(r);
+  if (r.size() <= kExactSplit) return exact_split(prims_.data(), r);
   // Ranges under kBins spheres get one bin per sphere.
   const int nb = int(std::min<uint32_t>(kBins, r.size()));
   float scale[3];
@@ -432,8 +220,48 @@ Split Builder::find_split(const Range& r, std::size_t depth) const {
   return best;
 }
 
+template <class Left>
+uint32_t Builder::partition_in_place(const Range& r, const Left& goes_left) {
+  // Branchless Lomuto: the sides fall at random, so a branch here would
+  // mispredict half the time.
+  uint32_t l = r.begin;
+  for (uint32_t i = r.begin; i < r.end; ++i) {
+    const Prim p = prims_[i];
+    prims_[i] = prims_[l];
+    prims_[l] = p;
+    l += uint32_t(goes_left(p));
+  }
+  return l;
+}
+
+template <class Left>
+uint32_t Builder::partition_blocked(const Range& r, const Left& goes_left) {
+  // Stable: count each block's left spheres, then every block scatters its
+  // spheres into the scratch at their places, and the range is copied back.
+  std::vector<uint32_t> offset((r.size() + kBlock - 1) / kBlock + 1, 0);
+  for_each_block(r.size(), threads_, [&](uint32_t b0, uint32_t b1, unsigned) {
+    uint32_t n = 0;
+    for (uint32_t i = r.begin + b0; i < r.begin + b1; ++i) n += uint32_t(goes_left(prims_[i]));
+    offset[b0 / kBlock + 1] = n;
+  });
+  for (std::size_t b = 1; b < offset.size(); ++b) offset[b] += offset[b - 1];
+  const uint32_t mid = r.begin + offset.back();
+  for_each_block(r.size(), threads_, [&](uint32_t b0, uint32_t b1, unsigned) {
+    uint32_t l = r.begin + offset[b0 / kBlock], g = mid + (b0 - offset[b0 / kBlock]);
+    for (uint32_t i = r.begin + b0; i < r.begin + b1; ++i) {
+      const Prim& p = prims_[i];
+      if (goes_left(p)) scratch_[l++] = p; else scratch_[g++] = p;
+    }
+  });
+  for_each_block(r.size(), threads_, [&](uint32_t b0, uint32_t b1, unsigned) {
+    std::copy(scratch_ + r.begin + b0, scratch_ + r.begin + b1, prims_.begin() + r.begin + b0);
+  });
+  return mid;
+}
+
 void Builder::apply_split(const Range& r, const Split& s, Range& left, Range& right) {
   const int k = s.axis;
+  const bool binned = s.bin >= 0 && s.bins > 0;
   uint32_t mid;
   if (s.bin < 0) {
     // Median by centroid (ties broken by scene index, so the order is fixed).
@@ -443,18 +271,16 @@ void Builder::apply_split(const Range& r, const Split& s, Range& left, Range& ri
                        const float ca = a.centroid2(k), cb = b.centroid2(k);
                        return ca < cb || (ca == cb && a.id < b.id);
                      });
-  } else if (s.bins == 0) {
+  } else if (!binned) {
     // The exact split of a small range: its first s.bin spheres in centroid order.
     uint32_t order[kExactSplit];
-    sort_small(r, k, order);
+    sort_small(prims_.data(), r, k, order);
     Prim sorted[kExactSplit];
     for (uint32_t i = 0; i < r.size(); ++i) sorted[i] = prims_[r.begin + order[i]];
     std::copy(sorted, sorted + r.size(), prims_.begin() + r.begin);
     mid = r.begin + uint32_t(s.bin);
   } else {
-    // A branchless Lomuto partition by bin, computed as find_split bins (the
-    // sides fall at random, so a branch here mispredicts half the time). The
-    // two sides' bounds come from the bins.
+    // By bin, computed as find_split bins.
     const float lo = r.centroids.lo[k];
     const float scale = float(s.bins) * (1.f - 1.f / 1024.f) / (r.centroids.hi[k] - lo);
     const float top = float(s.bins - 1);
@@ -464,51 +290,17 @@ void Builder::apply_split(const Range& r, const Split& s, Range& left, Range& ri
       v = v < top ? v : top;
       return int(v) < s.bin;
     };
-    if (r.size() >= kBlockedRange && threads_ > 1) {
-      // Blocked and stable: count each block's left spheres, then every
-      // block scatters its spheres into the scratch at their places, and the
-      // range is copied back.
-      std::vector<uint32_t> offset((r.size() + kBlock - 1) / kBlock + 1, 0);
-      for_each_block(r.size(), threads_, [&](uint32_t b0, uint32_t b1, unsigned) {
-        uint32_t n = 0;
-        for (uint32_t i = r.begin + b0; i < r.begin + b1; ++i) n += uint32_t(goes_left(prims_[i]));
-        offset[b0 / kBlock + 1] = n;
-      });
-      for (std::size_t b = 1; b < offset.size(); ++b) offset[b] += offset[b - 1];
-      const uint32_t mid = r.begin + offset.back();
-      for_each_block(r.size(), threads_, [&](uint32_t b0, uint32_t b1, unsigned) {
-        uint32_t l = r.begin + offset[b0 / kBlock], g = mid + (b0 - offset[b0 / kBlock]);
-        for (uint32_t i = r.begin + b0; i < r.begin + b1; ++i) {
-          const Prim& p = prims_[i];
-          if (goes_left(p)) scratch_[l++] = p; else scratch_[g++] = p;
-        }
-      });
-      for_each_block(r.size(), threads_, [&](uint32_t b0, uint32_t b1, unsigned) {
-        std::copy(scratch_ + r.begin + b0, scratch_ + r.begin + b1, prims_.begin() + r.begin + b0);
-      });
-      left = Range{r.begin, mid, {}, {}};
-      right = Range{mid, r.end, {}, {}};
-      s.left.store(left);
-      s.right.store(right);
-      return;
-    }
-    uint32_t l = r.begin;
-    for (uint32_t i = r.begin; i < r.end; ++i) {
-      const Prim p = prims_[i];
-      prims_[i] = prims_[l];
-      prims_[l] = p;
-      l += uint32_t(goes_left(p));
-    }
-    left = Range{r.begin, l, {}, {}};
-    right = Range{l, r.end, {}, {}};
-    s.left.store(left);
-    s.right.store(right);
-    return;
+    mid = r.size() >= kBlockedRange && threads_ > 1 ? partition_blocked(r, goes_left) : partition_in_place(r, goes_left);
   }
   left = Range{r.begin, mid, {}, {}};
   right = Range{mid, r.end, {}, {}};
-  bounds(left);
-  bounds(right);
+  if (binned) {
+    s.left.store(left);  // a binned split has both sides' bounds from its bins
+    s.right.store(right);
+  } else {
+    bounds(left);
+    bounds(right);
+  }
 }
 
 std::size_t Builder::plan_node(const Child& first, std::size_t depth, Child (&children)[kBvhWidth]) {
