@@ -50,9 +50,7 @@ RAYPACK_HOT_INLINE void intersect_nearest_shared_origin(const detail::SceneView&
     };
     auto exact = [&](std::size_t i) {
       Lane t = hit.t;
-      const Vec3<Lane> f = {Lane(shared.fx[i]), Lane(shared.fy[i]), Lane(shared.fz[i])};
-      const MaskOf<Lane> m =
-          Method::intersect_exact(r, broadcast_sphere<Lane>(s, i), f, Lane(shared.f2[i]), hit.t, t);
+      const MaskOf<Lane> m = Method::intersect_shared_origin(r, broadcast_sphere<Lane>(s, i), shared, i, hit.t, t);
       if (any(m)) {
         hit.t = select(m, t, hit.t);
         hit.id = select(m, Lane(id_bits(int32_t(i))), hit.id);

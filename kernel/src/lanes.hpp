@@ -6,6 +6,8 @@
 // linker into the scalar path.
 #pragma once
 
+#include <immintrin.h>
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -203,26 +205,49 @@ struct DoubleLanes<xsimd::batch<float, A>> {
   static constexpr std::size_t kParts = 2;
 };
 
-/// Loads `kWidth` doubles' worth of lanes from floats (converting).
-template <class D>
-inline D load_as_double(const float* p) {
-  if constexpr (std::is_same_v<D, double>) {
-    return double(*p);
+template <class Lane>
+using DoubleOf = typename DoubleLanes<Lane>::Type;
+
+/// Part `part` of a lane's floats in double (exact): lanes [part·W/2,
+/// (part + 1)·W/2) of a batch, the value itself on the scalar path. In
+/// registers: a round trip through memory cost a store-forwarding stall per
+/// conversion back (two half-width stores read as one full-width load).
+inline double double_part(float v, std::size_t) { return double(v); }
+template <class A>
+inline xsimd::batch<double, A> double_part(const xsimd::batch<float, A>& v, std::size_t part) {
+  using D = xsimd::batch<double, A>;
+  if constexpr (xsimd::batch<float, A>::size == 16) {
+    const __m512 r = v;
+    const __m256 half = part == 0 ? _mm512_castps512_ps256(r)
+                                  : _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(r), 1));
+    return D(_mm512_cvtps_pd(half));
   } else {
-    alignas(64) double tmp[D::size];
-    for (std::size_t k = 0; k < D::size; ++k) tmp[k] = double(p[k]);
-    return D::load_aligned(tmp);
+    static_assert(xsimd::batch<float, A>::size == 8, "AVX2 or AVX-512 batches");
+    const __m256 r = v;
+    return D(_mm256_cvtps_pd(part == 0 ? _mm256_castps256_ps128(r) : _mm256_extractf128_ps(r, 1)));
   }
 }
-/// Stores lanes of doubles as floats (each rounded once).
-template <class D>
-inline void store_as_float(const D& v, float* p) {
-  if constexpr (std::is_same_v<D, double>) {
-    *p = float(v);
+
+/// The float lanes rounded (once, to nearest) from their parts in double.
+inline float from_double_parts(double lo) { return float(lo); }
+template <class A>
+inline xsimd::batch<float, A> from_double_parts(const xsimd::batch<double, A>& lo, const xsimd::batch<double, A>& hi) {
+  using F = xsimd::batch<float, A>;
+  if constexpr (F::size == 16) {
+    const __m512d base = _mm512_castps_pd(_mm512_castps256_ps512(_mm512_cvtpd_ps(lo)));
+    return F(_mm512_castpd_ps(_mm512_insertf64x4(base, _mm256_castps_pd(_mm512_cvtpd_ps(hi)), 1)));
   } else {
-    alignas(64) double tmp[D::size];
-    v.store_aligned(tmp);
-    for (std::size_t k = 0; k < D::size; ++k) p[k] = float(tmp[k]);
+    return F(_mm256_insertf128_ps(_mm256_castps128_ps256(_mm256_cvtpd_ps(lo)), _mm256_cvtpd_ps(hi), 1));
+  }
+}
+
+/// from_double_parts over the parts in an array (one on the scalar path, two for a batch).
+template <class Lane>
+inline Lane from_double_parts(const DoubleOf<Lane> (&parts)[DoubleLanes<Lane>::kParts]) {
+  if constexpr (DoubleLanes<Lane>::kParts == 1) {
+    return from_double_parts(parts[0]);
+  } else {
+    return from_double_parts(parts[0], parts[1]);
   }
 }
 

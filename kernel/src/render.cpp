@@ -70,10 +70,14 @@ Status make_camera_frame(const Camera& c, CameraFrame* frame) {
   return {};
 }
 
-void fill_shared_origin(const SceneView& s, const float origin[3], float* storage,
+void fill_shared_origin(const SceneView& s, const float origin[3], SharedOriginStorage& storage,
                         SharedOriginSpheres* out) {
   const std::size_t n = s.sphere_count;
-  float *fx = storage, *fy = storage + n, *fz = storage + 2 * n, *f2 = storage + 3 * n, *k = storage + 4 * n;
+  storage.floats.resize(n * SharedOriginSpheres::kFloatsPerSphere);
+  storage.doubles.resize(n * SharedOriginSpheres::kDoublesPerSphere);
+  float* const base = storage.floats.data();
+  float *fx = base, *fy = base + n, *fz = base + 2 * n, *f2 = base + 3 * n, *k = base + 4 * n;
+  double* precise = storage.doubles.data();
   for (std::size_t i = 0; i < n; ++i) {
     // f exactly as the kernels compute it (one float subtraction per component).
     fx[i] = origin[0] - s.cx[i];
@@ -89,8 +93,17 @@ void fill_shared_origin(const SceneView& s, const float origin[3], float* storag
     // float products could overflow) k = inf, so the filter never rejects.
     k[i] = f2 < 0x1p100 ? float(r2 - f2 + (f2 + std::fabs(r2)) * 0x1p-18 + 0x1p-100)
                         : std::numeric_limits<float>::infinity();
+    // PreciseMethod's per-lane steps, once: f = o - c in double from the
+    // floats, then |f|² - r² and r², products summed left to right.
+    double* d = precise + i * SharedOriginSpheres::kDoublesPerSphere;
+    d[0] = double(origin[0]) - double(s.cx[i]);
+    d[1] = double(origin[1]) - double(s.cy[i]);
+    d[2] = double(origin[2]) - double(s.cz[i]);
+    const double radius = double(s.radius[i]);
+    d[3] = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - radius * radius;
+    d[4] = radius * radius;
   }
-  *out = {fx, fy, fz, f2, k};
+  *out = {fx, fy, fz, f2, k, precise};
 }
 
 }  // namespace detail
@@ -113,14 +126,13 @@ Status render(const Scene& scene, const Camera& camera, const RenderOptions& opt
     return {StatusCode::InvalidArgument, "render: options.shading " + std::to_string(int(options.shading)) + " is unknown"};
   const detail::RenderSettings settings{options.method, options.shading, options.shadows};
   // Brute force reads per-sphere constants seen from the camera; the BVH does not.
-  std::vector<float> shared_origin;
+  detail::SharedOriginStorage shared_origin;
   if (view.bvh == nullptr) {
     try {
-      shared_origin.resize(view.sphere_count * detail::SharedOriginSpheres::kFloatsPerSphere);
+      detail::fill_shared_origin(view, frame.origin, shared_origin, &frame.spheres);
     } catch (const std::bad_alloc&) {
       return {StatusCode::OutOfMemory, "render: out of memory for per-sphere camera data"};
     }
-    detail::fill_shared_origin(view, frame.origin, shared_origin.data(), &frame.spheres);
   }
 
   const uint32_t tiles_x = (frame.width + detail::kTileSize - 1) / detail::kTileSize;

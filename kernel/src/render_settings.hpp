@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "raypack/raypack.hpp"
 
@@ -18,15 +19,25 @@ struct RenderSettings {
 /// camera): f = origin - centre and k = r² - |f|² + slack, so a packet can
 /// reject a sphere with one dot product and one FMA per lane (see
 /// intersect_nearest_shared_origin), and f and |f|² as the kernels compute
-/// them, which the exact test then takes instead of recomputing. Built once
-/// per render (or per stream call).
+/// them, which the exact test then takes instead of recomputing. `precise`
+/// holds, per sphere, what the precise method's double test derives from the
+/// origin alone (f in double, |f|² - r² and r² in double, the same operations
+/// it would run per lane). Built once per render (or per stream call).
 struct SharedOriginSpheres {
   static constexpr std::size_t kFloatsPerSphere = 5;
+  static constexpr std::size_t kDoublesPerSphere = 5;  // fx, fy, fz, |f|² - r², r²
   const float* fx = nullptr;
   const float* fy = nullptr;
   const float* fz = nullptr;
   const float* f2 = nullptr;
   const float* k = nullptr;
+  const double* precise = nullptr;
+};
+
+/// Owns what a SharedOriginSpheres points at.
+struct SharedOriginStorage {
+  std::vector<float> floats;
+  std::vector<double> doubles;
 };
 
 /// Primary ray of pixel (x, y): direction = corner + right·(x + 0.5) + down·(y + 0.5),
@@ -44,9 +55,9 @@ struct CameraFrame {
 Status make_camera_frame(const Camera& camera, CameraFrame* frame);
 
 struct SceneView;
-/// Fills `storage` (SharedOriginSpheres::kFloatsPerSphere * sphere_count floats) with the scene's spheres seen
-/// from `origin` and points `out` at it.
-void fill_shared_origin(const SceneView& scene, const float origin[3], float* storage,
+/// Fills `storage` with the scene's spheres seen from `origin` and points
+/// `out` at it. Throws std::bad_alloc when the storage cannot be allocated.
+void fill_shared_origin(const SceneView& scene, const float origin[3], SharedOriginStorage& storage,
                         SharedOriginSpheres* out);
 
 /// A rectangle of pixels [x0, x1) x [y0, y1).

@@ -84,14 +84,13 @@ Status intersect(const Scene& scene, Isa isa, Method method, Accel accel, std::s
     return invalid("intersect: hits.ng_x, ng_y and ng_z must be all null or all set");
   if (count == 0) return {};
   const detail::SceneView view = detail::view_of(scene.data(), accel);
-  std::vector<float> storage;
+  detail::SharedOriginStorage storage;
   detail::SharedOriginSpheres spheres;
   const detail::SharedOriginSpheres* shared = nullptr;
   if (shared_origin && count >= kSharedOriginMinRays && view.bvh == nullptr && view.sphere_count > 0) {
     try {
-      storage.resize(view.sphere_count * detail::SharedOriginSpheres::kFloatsPerSphere);
       const float origin[3] = {rays.org_x[0], rays.org_y[0], rays.org_z[0]};
-      detail::fill_shared_origin(view, origin, storage.data(), &spheres);
+      detail::fill_shared_origin(view, origin, storage, &spheres);
       shared = &spheres;
     } catch (const std::bad_alloc&) {
       // Without the constants the stream is traced the general way.

@@ -8,6 +8,7 @@
 #pragma once
 
 #include "../packet.hpp"
+#include "../render_settings.hpp"
 #include "sphere_lanes.hpp"
 
 namespace raypack::RAYPACK_ISA {
@@ -36,91 +37,111 @@ struct PreciseMethod {
     return intersect_exact(r, s, tmax, t);
   }
 
-  /// The shared-origin form (intersect_nearest_shared_origin): the float f
-  /// and |f|² are not used, the double test makes its own.
+  /// The shared-origin form (intersect_nearest_shared_origin): sphere i's
+  /// double f, |f|² - r² and r² come from SharedOriginSpheres::precise, built
+  /// with the operations the per-lane test runs, so t is the same bits.
   template <class Lane>
-  static MaskOf<Lane> intersect_exact(const RayPacket<Lane>& r, const SphereLanes<Lane>& s, const Vec3<Lane>&,
-                                      const Lane&, const Lane& tmax, Lane& t) {
-    return intersect_exact(r, s, tmax, t);
+  static MaskOf<Lane> intersect_shared_origin(const RayPacket<Lane>& r, const SphereLanes<Lane>&,
+                                              const detail::SharedOriginSpheres& shared, std::size_t i,
+                                              const Lane& tmax, Lane& t) {
+    using D = DoubleOf<Lane>;
+    const double* k = shared.precise + i * detail::SharedOriginSpheres::kDoublesPerSphere;
+    const Origin<D> o = {{D(k[0]), D(k[1]), D(k[2])}, D(k[3]), D(k[4])};
+    return solve(r, tmax, t, [&](std::size_t) { return o; });
   }
 
   /// The double-precision test alone, for callers that already ran a
-  /// conservative filter (intersect_nearest_shared_origin).
+  /// conservative filter.
   template <class Lane>
   static MaskOf<Lane> intersect_exact(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
                                       const Lane& tmax, Lane& t) {
-    constexpr std::size_t W = kWidth<Lane>;
-    alignas(64) float ox[W], oy[W], oz[W], dx[W], dy[W], dz[W], tmin[W], out[W];
-    store(r.org.x, ox), store(r.org.y, oy), store(r.org.z, oz);
-    store(r.dir.x, dx), store(r.dir.y, dy), store(r.dir.z, dz);
-    store(r.tmin, tmin);
-    alignas(64) float cx[W], cy[W], cz[W], rad[W];
-    store(s.center.x, cx), store(s.center.y, cy), store(s.center.z, cz), store(s.radius, rad);
-
-    using D = typename DoubleLanes<Lane>::Type;
-    constexpr std::size_t kPart = W / DoubleLanes<Lane>::kParts;
-    for (std::size_t p = 0; p < W; p += kPart) {
-      const Vec3<D> o = {load_as_double<D>(ox + p), load_as_double<D>(oy + p), load_as_double<D>(oz + p)};
-      const Vec3<D> d = {load_as_double<D>(dx + p), load_as_double<D>(dy + p), load_as_double<D>(dz + p)};
-      const Vec3<D> c = {load_as_double<D>(cx + p), load_as_double<D>(cy + p), load_as_double<D>(cz + p)};
-      const D radius = load_as_double<D>(rad + p);
-      const D t_lo = load_as_double<D>(tmin + p);
-      // The stable method's steps, in double (f = o - c is exact or nearly so).
-      // The float direction is unit only to a few 2^-24, which alone moves t
-      // by an ulp: keep a = d·d, roots of a t² + 2 b t + c with
-      // b² - a c = a (r² - |perp|²), perp = f - d b / a. Directions reach the
-      // kernels normalised, so 1/a = 2 - a to (1 - a)² < 2^-40: no division.
-      const Vec3<D> f = o - c;
-      const D a = dot(d, d);
-      const D inv_a = D(2.0) - a;
-      const D b = dot(f, d);
-      const Vec3<D> perp = f - d * (b * inv_a);
-      const D disc = radius * radius - dot(perp, perp);
-      using xsimd::copysign;
-      using xsimd::sqrt;
-      const D root = sqrt(select(disc >= D(0.0), disc, D(0.0)) * a);
-      const D big = negate(b + copysign(root, b));
-      const D q = big * inv_a;
-      const D t0 = (dot(f, f) - radius * radius) / big;
-      const D near_t = select(t0 < q, t0, q);
-      const D far_t = select(t0 < q, q, t0);
-      const D chosen = select(near_t >= t_lo, near_t, far_t);
-      const D nan(std::numeric_limits<double>::quiet_NaN());
-      store_as_float(select(disc >= D(0.0), chosen, nan), out + p);
-    }
-    t = load<Lane>(out);
-    return (t >= r.tmin) && (t < tmax);
+    return solve(r, tmax, t, [&](std::size_t part) { return origin_of(r, s, part); });
   }
 
   /// Unit outward normal from the double perpendicular vector and root.
   template <class Lane>
   static Vec3<Lane> normal(const RayPacket<Lane>& r, const SphereLanes<Lane>& s, const Lane& t) {
-    constexpr std::size_t W = kWidth<Lane>;
-    alignas(64) float ox[W], oy[W], oz[W], dx[W], dy[W], dz[W], th[W], cx[W], cy[W], cz[W], rad[W];
-    alignas(64) float nx[W], ny[W], nz[W];
-    store(r.org.x, ox), store(r.org.y, oy), store(r.org.z, oz);
-    store(r.dir.x, dx), store(r.dir.y, dy), store(r.dir.z, dz), store(t, th);
-    store(s.center.x, cx), store(s.center.y, cy), store(s.center.z, cz), store(s.radius, rad);
-    using D = typename DoubleLanes<Lane>::Type;
-    constexpr std::size_t kPart = W / DoubleLanes<Lane>::kParts;
-    for (std::size_t p = 0; p < W; p += kPart) {
-      const Vec3<D> o = {load_as_double<D>(ox + p), load_as_double<D>(oy + p), load_as_double<D>(oz + p)};
-      const Vec3<D> d = {load_as_double<D>(dx + p), load_as_double<D>(dy + p), load_as_double<D>(dz + p)};
-      const Vec3<D> c = {load_as_double<D>(cx + p), load_as_double<D>(cy + p), load_as_double<D>(cz + p)};
-      const D radius = load_as_double<D>(rad + p);
-      const Vec3<D> f = o - c;
-      const D inv_a = D(2.0) - dot(d, d);  // 1 / |d|², as in intersect
+    using D = DoubleOf<Lane>;
+    constexpr std::size_t kParts = DoubleLanes<Lane>::kParts;
+    D nx[kParts], ny[kParts], nz[kParts];
+    for (std::size_t part = 0; part < kParts; ++part) {
+      const Vec3<D> f = origin_of(r, s, part).f;
+      const D radius = double_part(s.radius, part);
+      const Vec3<D> d = double_parts(r.dir, part);
+      const D inv_a = D(2.0) - dot(d, d);  // 1 / |d|², as in solve
       const D b = dot(f, d) * inv_a;
       const Vec3<D> perp = f - d * b;
       const D disc = radius * radius - dot(perp, perp);
       using xsimd::sqrt;
       const D root = sqrt(select(disc > D(0.0), disc, D(0.0)) * inv_a);
-      const D along = select(load_as_double<D>(th + p) + b < D(0.0), negate(root), root);
+      const D along = select(double_part(t, part) + b < D(0.0), negate(root), root);
       const Vec3<D> n = perp + d * along;
       const D len = sqrt(dot(n, n));
-      store_as_float(n.x / len, nx + p), store_as_float(n.y / len, ny + p), store_as_float(n.z / len, nz + p);
+      nx[part] = n.x / len, ny[part] = n.y / len, nz[part] = n.z / len;
     }
-    return {load<Lane>(nx), load<Lane>(ny), load<Lane>(nz)};
+    return {from_double_parts<Lane>(nx), from_double_parts<Lane>(ny), from_double_parts<Lane>(nz)};
+  }
+
+ private:
+  /// What the double test needs from the origin and the sphere: f = o - c,
+  /// c = |f|² - r² and r².
+  template <class D>
+  struct Origin {
+    Vec3<D> f;
+    D c, r2;
+  };
+
+  template <class Lane>
+  static Vec3<DoubleOf<Lane>> double_parts(const Vec3<Lane>& v, std::size_t part) {
+    return {double_part(v.x, part), double_part(v.y, part), double_part(v.z, part)};
+  }
+
+  /// The Origin of one part of the packet, per lane. f = o - c is exact or
+  /// nearly so in double.
+  template <class Lane>
+  RAYPACK_HOT_INLINE static Origin<DoubleOf<Lane>> origin_of(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
+                                                             std::size_t part) {
+    using D = DoubleOf<Lane>;
+    const Vec3<D> f = double_parts(r.org, part) - double_parts(s.center, part);
+    const D radius = double_part(s.radius, part);
+    const D r2 = radius * radius;
+    return {f, dot(f, f) - r2, r2};
+  }
+
+  /// The stable method's steps in double, for each part of the packet, from
+  /// `origin(part)`; t rounded once.
+  template <class Lane, class OriginOf>
+  RAYPACK_HOT_INLINE static MaskOf<Lane> solve(const RayPacket<Lane>& r, const Lane& tmax, Lane& t,
+                                               const OriginOf& origin) {
+    using D = DoubleOf<Lane>;
+    constexpr std::size_t kParts = DoubleLanes<Lane>::kParts;
+    D out[kParts];
+    for (std::size_t part = 0; part < kParts; ++part) {
+      const Origin<D> o = origin(part);
+      const Vec3<D> d = double_parts(r.dir, part);
+      const D t_lo = double_part(r.tmin, part);
+      // The float direction is unit only to a few 2^-24, which alone moves t
+      // by an ulp: keep a = d·d, roots of a t² + 2 b t + c with
+      // b² - a c = a (r² - |perp|²), perp = f - d b / a. Directions reach the
+      // kernels normalised, so 1/a = 2 - a to (1 - a)² < 2^-40: no division.
+      const D a = dot(d, d);
+      const D inv_a = D(2.0) - a;
+      const D b = dot(o.f, d);
+      const Vec3<D> perp = o.f - d * (b * inv_a);
+      const D disc = o.r2 - dot(perp, perp);
+      using xsimd::copysign;
+      using xsimd::sqrt;
+      const D root = sqrt(select(disc >= D(0.0), disc, D(0.0)) * a);
+      const D big = negate(b + copysign(root, b));
+      const D q = big * inv_a;
+      const D t0 = o.c / big;
+      const D near_t = select(t0 < q, t0, q);
+      const D far_t = select(t0 < q, q, t0);
+      const D chosen = select(near_t >= t_lo, near_t, far_t);
+      out[part] = select(disc >= D(0.0), chosen, D(std::numeric_limits<double>::quiet_NaN()));
+    }
+    t = from_double_parts<Lane>(out);
+    return (t >= r.tmin) && (t < tmax);
   }
 };
 

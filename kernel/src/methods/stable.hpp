@@ -8,6 +8,7 @@
 #pragma once
 
 #include "../packet.hpp"
+#include "../render_settings.hpp"
 #include "sphere_lanes.hpp"
 
 namespace raypack::RAYPACK_ISA {
@@ -45,13 +46,15 @@ struct StableMethod {
 
   /// The exact test alone, for rays sharing one origin whose caller already
   /// ran a conservative filter (intersect_nearest_shared_origin), from
-  /// f = o - c and |f|² computed once per sphere with the same float
+  /// f = o - c and |f|² of sphere i computed once with the same float
   /// operations (SharedOriginSpheres). No fused operations, so every path
   /// agrees bit for bit.
   template <class Lane>
-  static MaskOf<Lane> intersect_exact(const RayPacket<Lane>& r, const SphereLanes<Lane>& s, const Vec3<Lane>& f,
-                                      const Lane& f2, const Lane& tmax, Lane& t) {
-    return exact(r, s, f, dot(f, r.dir), f2, tmax, t);
+  static MaskOf<Lane> intersect_shared_origin(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
+                                              const detail::SharedOriginSpheres& shared, std::size_t i,
+                                              const Lane& tmax, Lane& t) {
+    const Vec3<Lane> f = {Lane(shared.fx[i]), Lane(shared.fy[i]), Lane(shared.fz[i])};
+    return exact(r, s, f, dot(f, r.dir), Lane(shared.f2[i]), tmax, t);
   }
 
  private:
