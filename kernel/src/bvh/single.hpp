@@ -151,15 +151,15 @@ inline void single_nearest(const detail::Bvh& bvh, const SingleRay& s, float& be
     const detail::BvhNode& node = bvh.nodes[e.ref];
     float near[detail::kBvhWidth];
     uint32_t bits = single_children<C>(w, node, best_t, near);
-    Entry entered[detail::kBvhWidth];
-    std::size_t n = 0;
+    // Insertion sort straight onto the stack, farthest first (a separate
+    // array copied over became a memcpy call per node).
+    const std::size_t base = top;
     for (; bits != 0; bits &= bits - 1) {
       const unsigned c = unsigned(__builtin_ctz(bits));
-      std::size_t k = n++;
-      for (; k > 0 && entered[k - 1].tnear < near[c]; --k) entered[k] = entered[k - 1];
-      entered[k] = {node.child[c], near[c]};
+      std::size_t k = top++;
+      for (; k > base && stack[k - 1].tnear < near[c]; --k) stack[k] = stack[k - 1];
+      stack[k] = {node.child[c], near[c]};
     }
-    for (std::size_t k = 0; k < n; ++k) stack[top++] = entered[k];
   }
 }
 
