@@ -147,10 +147,11 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
     const BvhStackEntry e = stack[--top];
     if (e.tnear > limit) continue;
     if (detail::BvhRef::is_leaf(e.ref)) {
-      const uint32_t first = detail::BvhRef::first(e.ref), end = first + detail::BvhRef::count(e.ref);
+      const uint32_t first = detail::BvhRef::first(e.ref), count = detail::BvhRef::count(e.ref);
       bool changed = false;
       Lane upto = next_up(hit.t);  // accepts t == hit.t, for the index tie rule
-      for (uint32_t i = first; i < end; ++i) {
+      for (uint32_t bits = beam_spheres<Lane>(beam, bvh.spheres, first, count, limit); bits != 0; bits &= bits - 1) {
+        const uint32_t i = first + uint32_t(__builtin_ctz(bits));
         Lane t = r.tmax;  // set by intersect where it returns a hit
         MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(bvh.spheres, i), upto, t);
         if (!any(m)) continue;
@@ -209,8 +210,9 @@ inline MaskOf<Lane> bvh_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& 
   while (top != 0) {
     const uint32_t ref = stack[--top];
     if (detail::BvhRef::is_leaf(ref)) {
-      const uint32_t first = detail::BvhRef::first(ref), end = first + detail::BvhRef::count(ref);
-      for (uint32_t i = first; i < end; ++i) {
+      const uint32_t first = detail::BvhRef::first(ref), count = detail::BvhRef::count(ref);
+      for (uint32_t bits = beam_spheres<Lane>(beam, bvh.spheres, first, count, limit); bits != 0; bits &= bits - 1) {
+        const uint32_t i = first + uint32_t(__builtin_ctz(bits));
         if (bvh.spheres.id[i] == skip) continue;
         Lane t = r.tmax;  // set by intersect where it returns a hit
         const MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(bvh.spheres, i), tlimit, t);
