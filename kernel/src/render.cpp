@@ -70,14 +70,14 @@ Status make_camera_frame(const Camera& c, CameraFrame* frame) {
   return {};
 }
 
-void fill_shared_origin(const SceneView& s, const float origin[3], SharedOriginStorage& storage,
+void fill_shared_origin(const SceneView& s, const float origin[3], Method method, SharedOriginStorage& storage,
                         SharedOriginSpheres* out) {
   const std::size_t n = s.sphere_count;
   storage.floats.resize(n * SharedOriginSpheres::kFloatsPerSphere);
-  storage.doubles.resize(n * SharedOriginSpheres::kDoublesPerSphere);
+  if (method == Method::Precise) storage.doubles.resize(n * SharedOriginSpheres::kDoublesPerSphere);
   float* const base = storage.floats.data();
   float *fx = base, *fy = base + n, *fz = base + 2 * n, *f2 = base + 3 * n, *k = base + 4 * n;
-  double* precise = storage.doubles.data();
+  double* precise = method == Method::Precise ? storage.doubles.data() : nullptr;
   for (std::size_t i = 0; i < n; ++i) {
     // f exactly as the kernels compute it (one float subtraction per component).
     fx[i] = origin[0] - s.cx[i];
@@ -93,6 +93,7 @@ void fill_shared_origin(const SceneView& s, const float origin[3], SharedOriginS
     // float products could overflow) k = inf, so the filter never rejects.
     k[i] = f2 < 0x1p100 ? float(r2 - f2 + (f2 + std::fabs(r2)) * 0x1p-18 + 0x1p-100)
                         : std::numeric_limits<float>::infinity();
+    if (precise == nullptr) continue;
     // PreciseMethod's per-lane steps, once: f = o - c in double from the
     // floats, then |f|² - r² and r², products summed left to right.
     double* d = precise + i * SharedOriginSpheres::kDoublesPerSphere;
@@ -129,7 +130,7 @@ Status render(const Scene& scene, const Camera& camera, const RenderOptions& opt
   detail::SharedOriginStorage shared_origin;
   if (view.bvh == nullptr) {
     try {
-      detail::fill_shared_origin(view, frame.origin, shared_origin, &frame.spheres);
+      detail::fill_shared_origin(view, frame.origin, settings.method, shared_origin, &frame.spheres);
     } catch (const std::bad_alloc&) {
       return {StatusCode::OutOfMemory, "render: out of memory for per-sphere camera data"};
     }

@@ -22,7 +22,8 @@ struct RenderSettings {
 /// them, which the exact test then takes instead of recomputing. `precise`
 /// holds, per sphere, what the precise method's double test derives from the
 /// origin alone (f in double, |f|² - r² and r² in double, the same operations
-/// it would run per lane). Built once per render (or per stream call).
+/// it would run per lane; null for the other methods). Built once per render
+/// (or per stream call).
 struct SharedOriginSpheres {
   static constexpr std::size_t kFloatsPerSphere = 5;
   static constexpr std::size_t kDoublesPerSphere = 5;  // fx, fy, fz, |f|² - r², r²
@@ -56,8 +57,9 @@ Status make_camera_frame(const Camera& camera, CameraFrame* frame);
 
 struct SceneView;
 /// Fills `storage` with the scene's spheres seen from `origin` and points
-/// `out` at it. Throws std::bad_alloc when the storage cannot be allocated.
-void fill_shared_origin(const SceneView& scene, const float origin[3], SharedOriginStorage& storage,
+/// `out` at it; the doubles only for the method that reads them (precise).
+/// Throws std::bad_alloc when the storage cannot be allocated.
+void fill_shared_origin(const SceneView& scene, const float origin[3], Method method, SharedOriginStorage& storage,
                         SharedOriginSpheres* out);
 
 /// A rectangle of pixels [x0, x1) x [y0, y1).

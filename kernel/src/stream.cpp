@@ -90,7 +90,7 @@ Status intersect(const Scene& scene, Isa isa, Method method, Accel accel, std::s
   if (shared_origin && count >= kSharedOriginMinRays && view.bvh == nullptr && view.sphere_count > 0) {
     try {
       const float origin[3] = {rays.org_x[0], rays.org_y[0], rays.org_z[0]};
-      detail::fill_shared_origin(view, origin, storage, &spheres);
+      detail::fill_shared_origin(view, origin, method, storage, &spheres);
       shared = &spheres;
     } catch (const std::bad_alloc&) {
       // Without the constants the stream is traced the general way.

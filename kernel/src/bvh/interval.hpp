@@ -113,43 +113,49 @@ inline uint32_t beam_children(const Beam& b, const detail::BvhNode& node, float 
   return bits & ((1u << node.count) - 1u);
 }
 
-/// Bits of the spheres [first, first + count) of a leaf (count <= 8) whose box
-/// some ray of the beam may enter within [tmin, tlimit]: beam_children for
-/// one-sphere boxes, 8 spheres at a time, so a packet runs its per-lane test
-/// only on the spheres of an entered leaf that its beam can reach. The box is
-/// c ± r widened by 2^-22 of its own magnitude, over one float step beyond
-/// the rounded c ± r, so it holds the exact sphere as the build's boxes do;
-/// the beam's widening then covers each method's reach past the surface.
-/// The scalar path (a one-ray beam) tests every sphere itself.
+/// Bits of the spheres [first, first + count) of a leaf whose box some ray
+/// of the beam may enter within [tmin, tlimit]: beam_children for one-sphere
+/// boxes, 8 spheres at a time (a leaf holds at most 8; the rows' padding
+/// covers the loads past its end), so a packet runs its per-lane test only on
+/// the spheres of an entered leaf that its beam can reach. The box is c ± r
+/// moved out by 2^-22 of its own magnitude, over one float step beyond the
+/// rounded c ± r, so it holds the exact sphere as the build's boxes do
+/// (under flush-to-zero a bound within 2^-126 of zero can fall short by
+/// that much, which the beam's widening, at least 2^-16 of the scene's
+/// reach, covers); the widening then covers each method's reach past the
+/// surface. The scalar path (a one-ray beam) tests every sphere itself.
 template <class Lane>
 inline uint32_t beam_spheres(const Beam& b, const detail::BvhLeafSpheres& l, uint32_t first, uint32_t count,
                              float tlimit) {
-  const uint32_t all = (1u << count) - 1u;
   if constexpr (kWidth<Lane> == 1) {
-    return all;
+    return (1u << count) - 1u;
   } else {
     using C = ChildLane<Lane>;
-    static_assert(kWidth<C> >= detail::kBvhMaxLeaf, "one leaf in one lane set");
+    constexpr uint32_t CW = uint32_t(kWidth<C>);
     using xsimd::abs;
     using xsimd::fnma;
     using xsimd::max;
     using xsimd::min;
-    const C radius = load<C>(l.radius.data() + first);
     const C grow(0x1p-22f);
-    const float* centre[3] = {l.cx.data() + first, l.cy.data() + first, l.cz.data() + first};
-    C tnear(b.tmin), tfar(tlimit);
-    for (int k = 0; k < 3; ++k) {
-      const C c = load<C>(centre[k]);
-      const C lo = c - radius, hi = c + radius;
-      const C wlo = fnma(abs(lo), grow, lo), whi = xsimd::fma(abs(hi), grow, hi);
-      const bool up = (b.entry_row[k] & 1u) == 0u;  // entry at the lo plane
-      const C entry = (up ? wlo : whi) - C(b.entry_org[k]);
-      const C exit = (up ? whi : wlo) - C(b.exit_org[k]);
-      const C ilo(b.ilo[k]), ihi(b.ihi[k]);
-      tnear = max(tnear, min(entry * ilo, entry * ihi) - C(b.widen[k]));
-      tfar = min(tfar, max(exit * ilo, exit * ihi) + C(b.widen[k]));
+    uint32_t bits = 0;
+    for (uint32_t c = 0; c < count; c += CW) {
+      const C radius = load<C>(l.radius.data() + first + c);
+      const float* centre[3] = {l.cx.data() + first + c, l.cy.data() + first + c, l.cz.data() + first + c};
+      C tnear(b.tmin), tfar(tlimit);
+      for (int k = 0; k < 3; ++k) {
+        const C mid = load<C>(centre[k]);
+        const C lo = mid - radius, hi = mid + radius;
+        const C wlo = fnma(abs(lo), grow, lo), whi = xsimd::fma(abs(hi), grow, hi);
+        const bool up = (b.entry_row[k] & 1u) == 0u;  // entry at the lo plane (make_beam)
+        const C entry = (up ? wlo : whi) - C(b.entry_org[k]);
+        const C exit = (up ? whi : wlo) - C(b.exit_org[k]);
+        const C ilo(b.ilo[k]), ihi(b.ihi[k]);
+        tnear = max(tnear, min(entry * ilo, entry * ihi) - C(b.widen[k]));
+        tfar = min(tfar, max(exit * ilo, exit * ihi) + C(b.widen[k]));
+      }
+      bits |= mask_bits(tnear <= tfar) << c;
     }
-    return mask_bits(tnear <= tfar) & all;
+    return bits & ((1u << count) - 1u);
   }
 }
 

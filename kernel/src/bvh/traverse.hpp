@@ -5,8 +5,9 @@
 // A packet meets a node as one when it is a tight beam (one direction sign
 // per axis, origins close together: camera packets, shadow rays from nearby
 // hits): the beam is tested against all 8 child boxes in one go
-// (interval.hpp), and a leaf it admits is confirmed by an exact per-lane box
-// test before its spheres are tested. Other packets go ray by ray (single.hpp).
+// (interval.hpp), a leaf it admits is confirmed by an exact per-lane box
+// test, and only the leaf's spheres whose own box the beam can enter get the
+// method's per-lane test. Other packets go ray by ray (single.hpp).
 // Entered children are pushed farthest first, so the nearest is taken next,
 // and skipped on pop if they lie beyond every lane's current hit. Lanes that
 // are done (hit nearer, or blocked) drop out of the t bound of the packet.

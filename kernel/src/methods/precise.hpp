@@ -45,8 +45,8 @@ struct PreciseMethod {
                                               const detail::SharedOriginSpheres& shared, std::size_t i,
                                               const Lane& tmax, Lane& t) {
     using D = DoubleOf<Lane>;
-    const double* k = shared.precise + i * detail::SharedOriginSpheres::kDoublesPerSphere;
-    const Origin<D> o = {{D(k[0]), D(k[1]), D(k[2])}, D(k[3]), D(k[4])};
+    const double* row = shared.precise + i * detail::SharedOriginSpheres::kDoublesPerSphere;
+    const Origin<D> o = {{D(row[0]), D(row[1]), D(row[2])}, D(row[3]), D(row[4])};
     return solve(r, tmax, t, [&](std::size_t) { return o; });
   }
 
@@ -84,11 +84,11 @@ struct PreciseMethod {
 
  private:
   /// What the double test needs from the origin and the sphere: f = o - c,
-  /// c = |f|² - r² and r².
+  /// the quadratic's constant term f2_r2 = |f|² - r², and r².
   template <class D>
   struct Origin {
     Vec3<D> f;
-    D c, r2;
+    D f2_r2, r2;
   };
 
   template <class Lane>
@@ -134,7 +134,7 @@ struct PreciseMethod {
       const D root = sqrt(select(disc >= D(0.0), disc, D(0.0)) * a);
       const D big = negate(b + copysign(root, b));
       const D q = big * inv_a;
-      const D t0 = o.c / big;
+      const D t0 = o.f2_r2 / big;
       const D near_t = select(t0 < q, t0, q);
       const D far_t = select(t0 < q, q, t0);
       const D chosen = select(near_t >= t_lo, near_t, far_t);
