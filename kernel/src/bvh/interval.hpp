@@ -125,8 +125,8 @@ inline uint32_t beam_children(const Beam& b, const detail::BvhNode& node, float 
 /// reach, covers); the widening then covers each method's reach past the
 /// surface. The scalar path (a one-ray beam) tests every sphere itself.
 template <class Lane>
-inline uint32_t beam_spheres(const Beam& b, const detail::BvhLeafSpheres& l, uint32_t first, uint32_t count,
-                             float tlimit) {
+RAYPACK_HOT_INLINE uint32_t beam_spheres(const Beam& b, const detail::BvhLeafSpheres& l, uint32_t first,
+                                         uint32_t count, float tlimit) {
   if constexpr (kWidth<Lane> == 1) {
     return (1u << count) - 1u;
   } else {
@@ -136,11 +136,10 @@ inline uint32_t beam_spheres(const Beam& b, const detail::BvhLeafSpheres& l, uin
     using xsimd::fnma;
     using xsimd::max;
     using xsimd::min;
-    const C grow(0x1p-22f);
-    uint32_t bits = 0;
-    for (uint32_t c = 0; c < count; c += CW) {
-      const C radius = load<C>(l.radius.data() + first + c);
-      const float* centre[3] = {l.cx.data() + first + c, l.cy.data() + first + c, l.cz.data() + first + c};
+    auto chunk = [&](uint32_t at) {
+      const C grow(0x1p-22f);
+      const C radius = load<C>(l.radius.data() + at);
+      const float* centre[3] = {l.cx.data() + at, l.cy.data() + at, l.cz.data() + at};
       C tnear(b.tmin), tfar(tlimit);
       for (int k = 0; k < 3; ++k) {
         const C mid = load<C>(centre[k]);
@@ -153,8 +152,10 @@ inline uint32_t beam_spheres(const Beam& b, const detail::BvhLeafSpheres& l, uin
         tnear = max(tnear, min(entry * ilo, entry * ihi) - C(b.widen[k]));
         tfar = min(tfar, max(exit * ilo, exit * ihi) + C(b.widen[k]));
       }
-      bits |= mask_bits(tnear <= tfar) << c;
-    }
+      return mask_bits(tnear <= tfar);
+    };
+    uint32_t bits = chunk(first);
+    for (uint32_t c = CW; c < count; c += CW) bits |= chunk(first + c) << c;  // leaves past 8 spheres
     return bits & ((1u << count) - 1u);
   }
 }
