@@ -63,6 +63,10 @@ inline bool listed_occluded(const detail::BvhLeafSpheres& l, const int32_t* pos,
   return false;
 }
 
+/// A packet whose lanes' cells list at most this many spheres a lane, all
+/// told, is tested as a packet (grid_occluded).
+inline constexpr std::size_t kPacketCandidates = 4;
+
 /// Lanes of `r` (whose grid is `g`, see shadow_grid_for) for which some
 /// sphere other than `skip` lies in [tmin, tmax).
 template <class Method, class Lane>
@@ -96,6 +100,46 @@ inline MaskOf<Lane> grid_occluded(const detail::ShadowGrid& g, const detail::Sce
     if (on[l] == 0.f) continue;
     first[l] = g.cell_start[cell[l]], last[l] = g.cell_start[cell[l] + 1];
     __builtin_prefetch(g.ids.data() + first[l]);
+  }
+  if constexpr (W > 1) {
+    // Neighbouring rays mostly share a cell or two. When the lanes' lists
+    // are short together, the whole packet is tested against each of their
+    // spheres broadcast: a sphere that blocks a lane blocks it in brute force
+    // too (the same exact test), and every lane's own list is among them, so
+    // the answer is the per-ray one, without a gather per candidate.
+    std::size_t cells[W], distinct = 0, listed = 0;
+    for (std::size_t l = 0; l < W; ++l) {
+      if (on[l] == 0.f) continue;
+      std::size_t k = 0;
+      while (k < distinct && cells[k] != cell[l]) ++k;
+      if (k < distinct) continue;
+      cells[distinct++] = cell[l];
+      listed += last[l] - first[l];
+    }
+    if (listed <= kPacketCandidates * W) {
+      const MaskOf<Lane> inactive = lanes_not(live);
+      MaskOf<Lane> blocked = no_lanes<Lane>();
+      auto test = [&](const int32_t* pos, std::size_t count) {
+        for (std::size_t k = 0; k < count; ++k) {
+          const std::size_t at = std::size_t(pos[k]);
+          if (leaves.id[at] == skip) continue;
+          const SphereLanes<Lane> sphere = {{Lane(leaves.cx[at]), Lane(leaves.cy[at]), Lane(leaves.cz[at])},
+                                            Lane(leaves.radius[at]), Lane(leaves.radius2[at])};
+          Lane t = r.tmax;
+          const MaskOf<Lane> m = Method::intersect(r, sphere, r.tmax, t);
+          if (!any(m)) continue;
+          blocked = blocked || m;
+          if (all(blocked || inactive)) return true;
+        }
+        return false;
+      };
+      if (test(g.big.data(), g.big_count)) return blocked;
+      for (std::size_t k = 0; k < distinct; ++k) {
+        const uint32_t begin = g.cell_start[cells[k]], end = g.cell_start[cells[k] + 1];
+        if (test(g.ids.data() + begin, end - begin)) break;
+      }
+      return blocked;
+    }
   }
   for (std::size_t l = 0; l < W; ++l) {
     if (first[l] == last[l]) continue;
