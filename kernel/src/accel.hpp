@@ -6,6 +6,7 @@
 #include "bvh/traverse.hpp"
 #include "intersect.hpp"
 #include "shadow/occluded.hpp"
+#include "shadow/parallel.hpp"
 
 namespace raypack::RAYPACK_ISA {
 
@@ -48,6 +49,16 @@ inline MaskOf<Lane> trace_occluded(const detail::SceneView& s, const RayPacket<L
     return bvh_occluded<Method>(*s.bvh, r, skip);
   }
   return occluded_any<Method>(s, r, skip);
+}
+
+/// trace_occluded for a packet whose rays all go along `dir` (the shadow
+/// rays towards one distant light): brute force culls the spheres with the
+/// packet's beam first (shadow/parallel.hpp).
+template <class Method, class Lane>
+inline MaskOf<Lane> trace_occluded_along(const detail::SceneView& s, const RayPacket<Lane>& r, const float (&dir)[3],
+                                         int32_t skip = -1) {
+  if (s.bvh != nullptr) return trace_occluded<Method>(s, r, skip);
+  return occluded_parallel<Method>(s, r, dir, skip);
 }
 
 }  // namespace raypack::RAYPACK_ISA

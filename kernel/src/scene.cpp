@@ -19,6 +19,7 @@ SceneView view_of(const SceneData& d, Accel accel) {
                    d.albedo_g.data(), d.albedo_b.data(), d.light_count, d.light_x.data(),
                    d.light_y.data(), d.light_z.data(), d.radiance_r.data(), d.radiance_g.data(),
                    d.radiance_b.data(), {d.background[0], d.background[1], d.background[2]}, bvh,
+                   d.bvh ? d.bvh->root_lo : nullptr, d.bvh ? d.bvh->root_hi : nullptr,
                    bvh ? d.shadow_grids.data() : nullptr, bvh ? d.shadow_grids.size() : 0};
 }
 

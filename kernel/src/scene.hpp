@@ -49,6 +49,9 @@ struct SceneView {
   const float *radiance_r, *radiance_g, *radiance_b;
   float background[3];
   const Bvh* bvh;  ///< null: brute force
+  /// The spheres' box (the BVH's root box, built for every non-empty scene),
+  /// or null: brute-force kernels bound distances with it.
+  const float *box_lo, *box_hi;
   const ShadowGrid* shadow_grids;  ///< one per light, or null: with the BVH only
   std::size_t shadow_grid_count;
 };

@@ -79,7 +79,8 @@ inline Vec3<Lane> shade(const detail::SceneView& s, const detail::RenderSettings
         const Lane inf(std::numeric_limits<float>::infinity());
         const RayPacket<Lane> shadow = {origin, to_light, select(lit, Lane(0.f), inf), select(lit, inf, -inf)};
         shadow_rays = shadow_rays + select(lit, Lane(1.f), Lane(0.f));
-        lit = lit && lanes_not(trace_occluded<Method>(s, shadow, uniform_id));
+        const float dir[3] = {s.light_x[l], s.light_y[l], s.light_z[l]};
+        lit = lit && lanes_not(trace_occluded_along<Method>(s, shadow, dir, uniform_id));
       }
       const Lane cos_lit = select(lit, cos_theta, Lane(0.f));
       irradiance = irradiance + Vec3<Lane>{Lane(s.radiance_r[l]), Lane(s.radiance_g[l]), Lane(s.radiance_b[l])} * cos_lit;

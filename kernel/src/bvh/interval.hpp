@@ -113,11 +113,12 @@ inline uint32_t beam_children(const Beam& b, const detail::BvhNode& node, float 
   return bits & ((1u << node.count) - 1u);
 }
 
-/// Bits of the spheres [first, first + count) of a leaf whose box some ray
-/// of the beam may enter within [tmin, tlimit]: beam_children for one-sphere
-/// boxes, 8 spheres at a time (a leaf holds at most 8; the rows' padding
-/// covers the loads past its end), so a packet runs its per-lane test only on
-/// the spheres of an entered leaf that its beam can reach. The box is c ± r
+/// Bits of the spheres [first, first + count) of SoA rows (a leaf's, or a
+/// run of the scene's) whose box some ray of the beam may enter within
+/// [tmin, tlimit]: beam_children for one-sphere boxes, 8 spheres at a time
+/// (a leaf holds at most 8; the rows' padding covers the loads past the
+/// end), so a packet runs its per-lane test only on the spheres its beam can
+/// reach. The box is c ± r
 /// moved out by 2^-22 of its own magnitude, over one float step beyond the
 /// rounded c ± r, so it holds the exact sphere as the build's boxes do
 /// (under flush-to-zero a bound within 2^-126 of zero can fall short by
@@ -125,8 +126,8 @@ inline uint32_t beam_children(const Beam& b, const detail::BvhNode& node, float 
 /// reach, covers); the widening then covers each method's reach past the
 /// surface. The scalar path (a one-ray beam) tests every sphere itself.
 template <class Lane>
-RAYPACK_HOT_INLINE uint32_t beam_spheres(const Beam& b, const detail::BvhLeafSpheres& l, uint32_t first,
-                                         uint32_t count, float tlimit) {
+RAYPACK_HOT_INLINE uint32_t beam_spheres(const Beam& b, const float* cx, const float* cy, const float* cz,
+                                         const float* radius_row, uint32_t first, uint32_t count, float tlimit) {
   if constexpr (kWidth<Lane> == 1) {
     return (1u << count) - 1u;
   } else {
@@ -136,10 +137,10 @@ RAYPACK_HOT_INLINE uint32_t beam_spheres(const Beam& b, const detail::BvhLeafSph
     using xsimd::fnma;
     using xsimd::max;
     using xsimd::min;
-    auto chunk = [&](uint32_t at) {
+    auto chunk = [&](uint32_t at) __attribute__((always_inline)) {
       const C grow(0x1p-22f);
-      const C radius = load<C>(l.radius.data() + at);
-      const float* centre[3] = {l.cx.data() + at, l.cy.data() + at, l.cz.data() + at};
+      const C radius = load<C>(radius_row + at);
+      const float* centre[3] = {cx + at, cy + at, cz + at};
       C tnear(b.tmin), tfar(tlimit);
       for (int k = 0; k < 3; ++k) {
         const C mid = load<C>(centre[k]);

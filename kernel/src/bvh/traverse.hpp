@@ -151,7 +151,8 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
       const uint32_t first = detail::BvhRef::first(e.ref), count = detail::BvhRef::count(e.ref);
       bool changed = false;
       Lane upto = next_up(hit.t);  // accepts t == hit.t, for the index tie rule
-      for (uint32_t bits = beam_spheres<Lane>(beam, bvh.spheres, first, count, limit); bits != 0; bits &= bits - 1) {
+      for (uint32_t bits = beam_spheres<Lane>(beam, bvh.spheres.cx.data(), bvh.spheres.cy.data(), bvh.spheres.cz.data(),
+                                                         bvh.spheres.radius.data(), first, count, limit); bits != 0; bits &= bits - 1) {
         const uint32_t i = first + uint32_t(__builtin_ctz(bits));
         Lane t = r.tmax;  // set by intersect where it returns a hit
         MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(bvh.spheres, i), upto, t);
@@ -212,7 +213,8 @@ inline MaskOf<Lane> bvh_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& 
     const uint32_t ref = stack[--top];
     if (detail::BvhRef::is_leaf(ref)) {
       const uint32_t first = detail::BvhRef::first(ref), count = detail::BvhRef::count(ref);
-      for (uint32_t bits = beam_spheres<Lane>(beam, bvh.spheres, first, count, limit); bits != 0; bits &= bits - 1) {
+      for (uint32_t bits = beam_spheres<Lane>(beam, bvh.spheres.cx.data(), bvh.spheres.cy.data(), bvh.spheres.cz.data(),
+                                                         bvh.spheres.radius.data(), first, count, limit); bits != 0; bits &= bits - 1) {
         const uint32_t i = first + uint32_t(__builtin_ctz(bits));
         if (bvh.spheres.id[i] == skip) continue;
         Lane t = r.tmax;  // set by intersect where it returns a hit

@@ -1,0 +1,90 @@
+// Any hit of a packet of parallel rays by brute force: the shadow rays of a
+// packet towards one distant light share their direction, so the packet is a
+// beam (an origin box swept along one direction). The beam culls the scene's
+// spheres 8 at a time with the BVH's interval test (bvh/interval.hpp), and
+// only the spheres it can reach get the method's per-lane test: the default
+// scene's shadow packets tested all six other spheres lane by lane before.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "../bvh/interval.hpp"
+#include "../bvh/margin.hpp"
+#include "../intersect.hpp"
+
+namespace raypack::RAYPACK_ISA {
+
+/// The beam of packet `r`, every ray along `dir`, over its live lanes. The
+/// widening is the BVH's (box_frame in bvh/traverse.hpp): the method's margin
+/// times a bound on the distance from any live origin to any point of the
+/// spheres' box, as t along each axis.
+template <class Method, class Lane>
+inline Beam parallel_beam(const detail::SceneView& s, const RayPacket<Lane>& r, const float (&dir)[3],
+                          const MaskOf<Lane>& live) {
+  const Lane inf(std::numeric_limits<float>::infinity());
+  Beam b;
+  const Lane* o[3] = {&r.org.x, &r.org.y, &r.org.z};
+  float distance = 0.f;
+  b.coherent = true;
+  for (int k = 0; k < 3; ++k) {
+    b.olo[k] = reduce_min(select(live, *o[k], inf));
+    b.ohi[k] = reduce_max(select(live, *o[k], -inf));
+    // box_frame's reciprocal: a zero component becomes ±1e12.
+    const float mag = std::max(std::fabs(dir[k]), 1e-12f);
+    b.ilo[k] = b.ihi[k] = dir[k] < 0.f ? -(1.f / mag) : 1.f / mag;
+    distance += std::max({std::fabs(s.box_lo[k] - b.olo[k]), std::fabs(s.box_hi[k] - b.olo[k]),
+                          std::fabs(s.box_lo[k] - b.ohi[k]), std::fabs(s.box_hi[k] - b.ohi[k])});
+    const bool up = b.ilo[k] > 0.f;
+    b.entry_row[k] = uint32_t(2 * k) + (up ? 0u : 1u), b.exit_row[k] = uint32_t(2 * k) + (up ? 1u : 0u);
+    b.entry_org[k] = up ? b.ohi[k] : b.olo[k], b.exit_org[k] = up ? b.olo[k] : b.ohi[k];
+  }
+  // Rounded up a little: the sum and product round, the bound must not shrink.
+  const float delta = distance * BvhMargin<Method>::kRelative * 1.001f;
+  for (int k = 0; k < 3; ++k) b.widen[k] = delta * std::fabs(b.ilo[k]);
+  b.tmin = reduce_min(select(live, r.tmin, inf));
+  return b;
+}
+
+/// Scenes with fewer spheres keep occluded_any.
+inline constexpr std::size_t kParallelCullMin = 24;
+
+/// occluded_any for a packet whose rays all go along `dir` (the same floats
+/// in every lane), same contract and same answer. The scalar path, one ray a
+/// packet, keeps occluded_any.
+template <class Method, class Lane>
+inline MaskOf<Lane> occluded_parallel(const detail::SceneView& s, const RayPacket<Lane>& r, const float (&dir)[3],
+                                      int32_t skip = -1) {
+  if constexpr (kWidth<Lane> == 1) {
+    return occluded_any<Method>(s, r, skip);
+  } else {
+    // A few spheres are cheaper tested lane by lane than culled: the beam
+    // costs about as much as 8 to 12 per-lane tests (the default scene's 7
+    // spheres ran 7% more instructions through it on AVX2, callgrind).
+    if (s.box_lo == nullptr || s.sphere_count < kParallelCullMin) return occluded_any<Method>(s, r, skip);
+    const MaskOf<Lane> live = active(r);
+    const MaskOf<Lane> inactive = lanes_not(live);
+    MaskOf<Lane> blocked = no_lanes<Lane>();
+    if (!any(live)) return blocked;
+    const Beam beam = parallel_beam<Method>(s, r, dir, live);
+    const float tlimit = reduce_max(select(live, r.tmax, Lane(-std::numeric_limits<float>::infinity())));
+    constexpr uint32_t kRun = uint32_t(detail::kBvhMaxLeaf);
+    for (uint32_t first = 0; first < s.sphere_count; first += kRun) {
+      const uint32_t count = uint32_t(std::min<std::size_t>(kRun, s.sphere_count - first));
+      for (uint32_t bits = beam_spheres<Lane>(beam, s.cx, s.cy, s.cz, s.radius, first, count, tlimit); bits != 0;
+           bits &= bits - 1) {
+        const uint32_t i = first + uint32_t(__builtin_ctz(bits));
+        if (int32_t(i) == skip) continue;
+        Lane t = r.tmax;
+        const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), r.tmax, t);
+        if (!any(m)) continue;
+        blocked = blocked || m;
+        if (all(blocked || inactive)) return blocked;
+      }
+    }
+    return blocked;
+  }
+}
+
+}  // namespace raypack::RAYPACK_ISA
