@@ -32,6 +32,15 @@ inline void trace_nearest_camera(const detail::SceneView& s, const detail::Share
   }
 }
 
+/// trace_nearest_camera over the spheres list[0, count) (ascending) of a
+/// brute-force scene: the spheres a tile's rays can reach (tile_cull.hpp).
+template <class Method, class Lane>
+inline void trace_nearest_listed(const detail::SceneView& s, const detail::SharedOriginSpheres& shared,
+                                 const uint32_t* list, uint32_t count, const RayPacket<Lane>& r, HitPacket<Lane>& hit) {
+  intersect_nearest_shared_origin<Method>(s, shared, r, hit, [list](std::size_t k) { return std::size_t(list[k]); },
+                                          count);
+}
+
 /// Any hit, same contract as occluded_any. `skip` (-1: none) is a sphere
 /// every ray of the packet leaves outward from its surface, towards a light on
 /// the side its normal faces (N·L > 0): a sphere is convex, so such a ray

@@ -30,24 +30,30 @@ inline void intersect_nearest(const detail::SceneView& s, const RayPacket<Lane>&
 }
 
 /// intersect_nearest for packets whose rays all start at the point the
-/// `shared` constants were built for. A sphere is skipped unless some lane
+/// `shared` constants were built for, over the spheres index(0) ..
+/// index(count - 1) (ascending). A sphere is skipped unless some lane
 /// passes b² + k >= 0 (b = f·d): r² - |f|² + b² is the perpendicular-distance
 /// discriminant up to rounding, and k carries a slack far above that rounding,
 /// so the skip never drops a sphere the method's exact test accepts. Methods
 /// that keep their own float behaviour on display (naive, geometric) opt out.
 /// Forced inline: called out of line, the packets went through memory and
 /// stable's render ran about 8% slower (default scene, AVX-512, side by side).
-template <class Method, class Lane>
+template <class Method, class Lane, class Index>
 RAYPACK_HOT_INLINE void intersect_nearest_shared_origin(const detail::SceneView& s,
                                             const detail::SharedOriginSpheres& shared,
-                                            const RayPacket<Lane>& r, HitPacket<Lane>& hit) {
+                                            const RayPacket<Lane>& r, HitPacket<Lane>& hit,
+                                            const Index& index, std::size_t count) {
   if constexpr (!Method::kSharedOriginFilter) {
-    intersect_nearest<Method>(s, r, hit);
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::size_t i = index(k);
+      Lane t = hit.t;
+      const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), hit.t, t);
+      if (any(m)) {
+        hit.t = select(m, t, hit.t);
+        hit.id = select(m, Lane(id_bits(int32_t(i))), hit.id);
+      }
+    }
   } else {
-    auto maybe = [&](std::size_t i) {
-      const Lane b = filter_dot(Vec3<Lane>{Lane(shared.fx[i]), Lane(shared.fy[i]), Lane(shared.fz[i])}, r.dir);
-      return filter_fma(b, b, Lane(shared.k[i])) >= Lane(0.f);
-    };
     auto exact = [&](std::size_t i) {
       Lane t = hit.t;
       const MaskOf<Lane> m = Method::intersect_shared_origin(r, broadcast_sphere<Lane>(s, i), shared, i, hit.t, t);
@@ -56,20 +62,33 @@ RAYPACK_HOT_INLINE void intersect_nearest_shared_origin(const detail::SceneView&
         hit.id = select(m, Lane(id_bits(int32_t(i))), hit.id);
       }
     };
+    auto maybe = [&](std::size_t i) {
+      const Lane b = filter_dot(Vec3<Lane>{Lane(shared.fx[i]), Lane(shared.fy[i]), Lane(shared.fz[i])}, r.dir);
+      return filter_fma(b, b, Lane(shared.k[i])) >= Lane(0.f);
+    };
     // Four spheres per branch: most groups are rejected by one test of all
     // four masks. Spheres still reach the exact test in index order (the tie rule).
-    std::size_t i = 0;
-    for (; i + 3 < s.sphere_count; i += 4) {
-      const MaskOf<Lane> m0 = maybe(i), m1 = maybe(i + 1), m2 = maybe(i + 2), m3 = maybe(i + 3);
+    std::size_t k = 0;
+    for (; k + 3 < count; k += 4) {
+      const std::size_t i0 = index(k), i1 = index(k + 1), i2 = index(k + 2), i3 = index(k + 3);
+      const MaskOf<Lane> m0 = maybe(i0), m1 = maybe(i1), m2 = maybe(i2), m3 = maybe(i3);
       if (!any((m0 || m1) || (m2 || m3))) continue;
-      if (any(m0)) exact(i);
-      if (any(m1)) exact(i + 1);
-      if (any(m2)) exact(i + 2);
-      if (any(m3)) exact(i + 3);
+      if (any(m0)) exact(i0);
+      if (any(m1)) exact(i1);
+      if (any(m2)) exact(i2);
+      if (any(m3)) exact(i3);
     }
-    for (; i < s.sphere_count; ++i)
-      if (any(maybe(i))) exact(i);
+    for (; k < count; ++k)
+      if (any(maybe(index(k)))) exact(index(k));
   }
+}
+
+/// Every sphere of the scene, in index order.
+template <class Method, class Lane>
+RAYPACK_HOT_INLINE void intersect_nearest_shared_origin(const detail::SceneView& s,
+                                            const detail::SharedOriginSpheres& shared,
+                                            const RayPacket<Lane>& r, HitPacket<Lane>& hit) {
+  intersect_nearest_shared_origin<Method>(s, shared, r, hit, [](std::size_t k) { return k; }, s.sphere_count);
 }
 
 /// Lanes for which some sphere lies in [tmin, tmax); stops once every active

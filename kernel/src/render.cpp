@@ -73,10 +73,13 @@ Status make_camera_frame(const Camera& c, CameraFrame* frame) {
 void fill_shared_origin(const SceneView& s, const float origin[3], Method method, SharedOriginStorage& storage,
                         SharedOriginSpheres* out) {
   const std::size_t n = s.sphere_count;
-  storage.floats.resize(n * SharedOriginSpheres::kFloatsPerSphere);
+  // Rows padded as the scene's are (zeros past the last sphere), so a kernel
+  // may read a full lane set from any sphere index.
+  const std::size_t stride = s.padded_count;
+  storage.floats.assign(stride * SharedOriginSpheres::kFloatsPerSphere, 0.f);
   if (method == Method::Precise) storage.doubles.resize(n * SharedOriginSpheres::kDoublesPerSphere);
   float* const base = storage.floats.data();
-  float *fx = base, *fy = base + n, *fz = base + 2 * n, *f2 = base + 3 * n, *k = base + 4 * n;
+  float *fx = base, *fy = base + stride, *fz = base + 2 * stride, *f2 = base + 3 * stride, *k = base + 4 * stride;
   double* precise = method == Method::Precise ? storage.doubles.data() : nullptr;
   for (std::size_t i = 0; i < n; ++i) {
     // f exactly as the kernels compute it (one float subtraction per component).

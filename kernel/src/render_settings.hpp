@@ -24,6 +24,7 @@ struct RenderSettings {
 /// origin alone (f in double, |f|² - r² and r² in double, the same operations
 /// it would run per lane; null for the other methods). Built once per render
 /// (or per stream call).
+/// The float rows hold padded_count entries (zeros past the last sphere).
 struct SharedOriginSpheres {
   static constexpr std::size_t kFloatsPerSphere = 5;
   static constexpr std::size_t kDoublesPerSphere = 5;  // fx, fy, fz, |f|² - r², r²

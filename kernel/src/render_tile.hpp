@@ -7,6 +7,7 @@
 #include "camera_rays.hpp"
 #include "accel.hpp"
 #include "shade.hpp"
+#include "tile_cull.hpp"
 
 namespace raypack::RAYPACK_ISA {
 
@@ -17,13 +18,33 @@ inline void render_tile(const detail::SceneView& scene, const detail::CameraFram
   constexpr std::size_t W = kWidth<Lane>;
   using Block = PacketBlock<Lane>;
   const BlockOffsets<Lane> offsets;
+  // Brute force: the spheres this tile's rays can reach; none, the background.
+  uint32_t listed[kTileCullMax];
+  uint32_t listed_count = 0;
+  const bool culled = scene.bvh == nullptr && scene.sphere_count <= kTileCullMax;
+  if (culled) {
+    if (scene.sphere_count != 0)
+      listed_count = tile_spheres<Lane>(scene, cam.spheres, tile_planes<Method>(cam, tile), listed);
+    if (listed_count == 0) {
+      for (uint32_t y = tile.y0; y < tile.y1; ++y) {
+        float* out = rgb + (std::size_t(y) * cam.width + tile.x0) * 3;
+        for (uint32_t x = tile.x0; x < tile.x1; ++x, out += 3)
+          out[0] = scene.background[0], out[1] = scene.background[1], out[2] = scene.background[2];
+      }
+      return;
+    }
+  }
   double shadow_count = 0.0;
   alignas(64) float r[W], g[W], b[W];
   for (uint32_t y = tile.y0; y < tile.y1; y += Block::kRows) {
     for (uint32_t x = tile.x0; x < tile.x1; x += Block::kCols) {
       const RayPacket<Lane> ray = primary_rays(cam, offsets, x, y, tile.x1, tile.y1);
       HitPacket<Lane> hit = no_hit(ray);
-      trace_nearest_camera<Method>(scene, cam.spheres, ray, hit);
+      if (culled) {
+        trace_nearest_listed<Method>(scene, cam.spheres, listed, listed_count, ray, hit);
+      } else {
+        trace_nearest_camera<Method>(scene, cam.spheres, ray, hit);
+      }
       Lane packet_shadow_rays(0.f);
       const Vec3<Lane> color = shade<Method>(scene, settings, ray, hit, packet_shadow_rays);
       shadow_count += reduce_add(packet_shadow_rays);

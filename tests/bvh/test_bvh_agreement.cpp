@@ -76,6 +76,92 @@ TEST_P(BvhAgreement, RenderedImagesAreIdentical) {
   }
 }
 
+// Brute-force renders cull spheres per 16x16 tile (kernel/src/tile_cull.hpp):
+// a sphere only the edge rays of a tile graze must survive. Tiny spheres
+// (0.2 to 1.5 pixels across) are centred within two pixels of the tile
+// boundaries of a wide, tilted camera, with one sphere holding the camera and
+// some behind it; the culled brute-force image must equal the BVH's, bit for
+// bit, for every method (the BVH culls with its own boxes).
+TEST_P(BvhAgreement, TileCullingKeepsSpheresAtTileEdges) {
+  RAYPACK_SKIP_IF_UNSUPPORTED(GetParam());
+  Camera cam;
+  cam.pos[0] = 0.3f, cam.pos[1] = -0.2f, cam.pos[2] = 0.5f;
+  cam.look_at[0] = 1.f, cam.look_at[1] = 0.4f, cam.look_at[2] = -3.f;
+  cam.vfov_deg = 110.f;
+  cam.width = 160, cam.height = 112;
+  // The camera convention of raypack.hpp, in double: the direction through
+  // continuous pixel coordinates (px, py).
+  double fwd[3], right[3], up[3];
+  for (int k = 0; k < 3; ++k) fwd[k] = double(cam.look_at[k]) - cam.pos[k];
+  const double fl = std::sqrt(fwd[0] * fwd[0] + fwd[1] * fwd[1] + fwd[2] * fwd[2]);
+  for (double& v : fwd) v /= fl;
+  const double world_up[3] = {0, 1, 0};
+  right[0] = fwd[1] * world_up[2] - fwd[2] * world_up[1];
+  right[1] = fwd[2] * world_up[0] - fwd[0] * world_up[2];
+  right[2] = fwd[0] * world_up[1] - fwd[1] * world_up[0];
+  const double rl = std::sqrt(right[0] * right[0] + right[1] * right[1] + right[2] * right[2]);
+  for (double& v : right) v /= rl;
+  up[0] = right[1] * fwd[2] - right[2] * fwd[1];
+  up[1] = right[2] * fwd[0] - right[0] * fwd[2];
+  up[2] = right[0] * fwd[1] - right[1] * fwd[0];
+  const double half_h = std::tan(double(cam.vfov_deg) * 3.14159265358979323846 / 360.0);
+  const double half_w = half_h * cam.width / cam.height;
+  const double pixel = 2.0 * half_h / cam.height;  // angular size of a pixel at the centre, about
+  tools::SceneDesc desc;
+  desc.name = "tile edges";
+  uint64_t state = 12345;
+  auto uniform = [&](double lo, double hi) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * double(state >> 11) * 0x1p-53;
+  };
+  for (int i = 0; i < 700; ++i) {
+    // A point near a tile boundary: a boundary column or row (multiples of 16), jittered by up to 2 px.
+    double px = uniform(0, cam.width), py = uniform(0, cam.height);
+    if (i % 2 == 0) px = 16.0 * std::floor(uniform(0, cam.width / 16.0 + 1)) + uniform(-2, 2);
+    else py = 16.0 * std::floor(uniform(0, cam.height / 16.0 + 1)) + uniform(-2, 2);
+    const double a = -half_w + 2.0 * half_w * px / cam.width, b = half_h - 2.0 * half_h * py / cam.height;
+    double d[3];
+    for (int k = 0; k < 3; ++k) d[k] = fwd[k] + right[k] * a + up[k] * b;
+    const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    const double dist = uniform(1.0, 30.0);
+    Sphere sp;
+    for (int k = 0; k < 3; ++k) sp.center[k] = float(cam.pos[k] + d[k] / len * dist);
+    sp.radius = float(dist * pixel * uniform(0.1, 0.75));
+    desc.spheres.push_back(sp);
+  }
+  for (int i = 0; i < 20; ++i) {  // behind the camera
+    Sphere sp;
+    for (int k = 0; k < 3; ++k) sp.center[k] = float(cam.pos[k] - fwd[k] * uniform(0.5, 5.0) + uniform(-1, 1));
+    sp.radius = float(uniform(0.05, 0.4));
+    desc.spheres.push_back(sp);
+  }
+  Sphere around;  // holds the camera: every ray leaves it
+  for (int k = 0; k < 3; ++k) around.center[k] = cam.pos[k] + 0.01f;
+  around.radius = 100.f;
+  desc.spheres.push_back(around);
+  DistantLight light;
+  light.direction[0] = 0.3f, light.direction[1] = -1.f, light.direction[2] = -0.2f;
+  desc.lights.push_back(light);
+  const Scene scene = scene_of(desc);
+  for (Shading shading : {Shading::Facing, Shading::Lambert}) {
+    for (Method m : kMethods) {
+      RenderOptions o;
+      o.isa = GetParam();
+      o.method = m;
+      o.shading = shading;
+      o.threads = 1;
+      o.accel = Accel::Brute;
+      const std::vector<float> brute = render_image(scene, cam, o);
+      o.accel = Accel::Bvh;
+      const std::vector<float> bvh = render_image(scene, cam, o);
+      ASSERT_EQ(brute.size(), bvh.size());
+      std::size_t differ = 0;
+      for (std::size_t i = 0; i < brute.size(); ++i) differ += float_bits(brute[i]) != float_bits(bvh[i]);
+      EXPECT_EQ(differ, 0u) << method_name(m) << ": image values differing";
+    }
+  }
+}
+
 // Independent of the kernel: on rays the double reference finds clear of
 // tangents and ties, the sphere the BVH reports is the reference's nearest.
 TEST_P(BvhAgreement, HitsAreTheReferenceNearest) {
