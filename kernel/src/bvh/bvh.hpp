@@ -84,12 +84,14 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
                                unsigned threads);
 
 /// Scenes with more spheres than this render faster through the BVH.
-/// Measured (random-N, 1024x768, Lambert + shadows, one thread, median of 5,
-/// ms brute / BVH): AVX-512 7.4 / 12.6 at 64 spheres, 11.3 / 13.1 at 128,
-/// 16.7 / 14.1 at 192; AVX2 12.0 / 17.3 at 64, 20.5 / 18.1 at 128, 29.6 / 19.9
-/// at 192. The paths cross near 160 (AVX-512) and 110 (AVX2); 128 is one
-/// threshold for both, within 16% of the faster choice at any size.
-inline constexpr std::size_t kBvhCrossover = 128;
+/// Measured with brute force culling per tile (tile_cull.hpp), 1024x768,
+/// Lambert + shadows, one thread, ms brute / BVH: random-N on AVX-512 10.2 /
+/// 14.8 at 384 spheres, 12.9 / 12.7 at 512, 17.7 / 16.8 at 768, 17.3 / 14.4
+/// at 1024; AVX2 16.4 / 20.9, 18.6 / 19.7, 27.6 / 25.6, 27.1 / 25.8; scalar
+/// 224 / 211 at 512. points-N (denser on screen) crosses later: 11.5 / 22.3
+/// at 512 and 23.4 / 22.8 at 1024 on AVX-512. Before the tile culling the
+/// paths crossed near 128 spheres.
+inline constexpr std::size_t kBvhCrossover = 512;
 
 /// Whether `accel` (Auto resolved by the sphere count) uses the BVH.
 inline bool uses_bvh(Accel accel, std::size_t sphere_count) {
