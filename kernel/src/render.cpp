@@ -81,32 +81,9 @@ void fill_shared_origin(const SceneView& s, const float origin[3], Method method
   float* const base = storage.floats.data();
   float *fx = base, *fy = base + stride, *fz = base + 2 * stride, *f2 = base + 3 * stride, *k = base + 4 * stride;
   double* precise = method == Method::Precise ? storage.doubles.data() : nullptr;
-  for (std::size_t i = 0; i < n; ++i) {
-    // f exactly as the kernels compute it (one float subtraction per component).
-    fx[i] = origin[0] - s.cx[i];
-    fy[i] = origin[1] - s.cy[i];
-    fz[i] = origin[2] - s.cz[i];
-    // |f|² as dot() computes it in the kernels: three products, summed left
-    // to right, no fused operation (the build has -ffp-contract=off).
-    f2[i] = fx[i] * fx[i] + fy[i] * fy[i] + fz[i] * fz[i];
-    const double f2 = double(fx[i]) * fx[i] + double(fy[i]) * fy[i] + double(fz[i]) * fz[i];
-    const double r2 = double(s.radius2[i]);
-    // Slack of 2^-18 (|f|² + r²) + 2^-100: far above the float errors of the
-    // exact test, as in StableMethod's own filter; beyond |f|² = 2^100 (where
-    // float products could overflow) k = inf, so the filter never rejects.
-    k[i] = f2 < 0x1p100 ? float(r2 - f2 + (f2 + std::fabs(r2)) * 0x1p-18 + 0x1p-100)
-                        : std::numeric_limits<float>::infinity();
-    if (precise == nullptr) continue;
-    // PreciseMethod's per-lane steps, once: f = o - c in double from the
-    // floats, then |f|² - r² and r², products summed left to right.
-    double* d = precise + i * SharedOriginSpheres::kDoublesPerSphere;
-    d[0] = double(origin[0]) - double(s.cx[i]);
-    d[1] = double(origin[1]) - double(s.cy[i]);
-    d[2] = double(origin[2]) - double(s.cz[i]);
-    const double radius = double(s.radius[i]);
-    d[3] = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - radius * radius;
-    d[4] = radius * radius;
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    shared_origin_sphere(origin, s.cx[i], s.cy[i], s.cz[i], s.radius[i], s.radius2[i], &fx[i], &fy[i], &fz[i],
+                         &f2[i], &k[i], precise ? precise + i * SharedOriginSpheres::kDoublesPerSphere : nullptr);
   *out = {fx, fy, fz, f2, k, precise};
 }
 

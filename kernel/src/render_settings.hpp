@@ -2,7 +2,9 @@
 // (baseline code) and the ISA kernels.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "raypack/raypack.hpp"
@@ -57,6 +59,38 @@ struct CameraFrame {
 Status make_camera_frame(const Camera& camera, CameraFrame* frame);
 
 struct SceneView;
+/// One sphere's shared-origin constants (a row entry of each float row, and
+/// the 5 precise doubles unless `precise` is null), exactly as the kernels
+/// compute them. Internal linkage: every unit, baseline or ISA, gets its own
+/// copy, so the linker cannot hand an AVX-compiled one to the scalar path.
+static inline void shared_origin_sphere(const float origin[3], float cx, float cy, float cz, float radius,
+                                        float radius2, float* fx, float* fy, float* fz, float* f2, float* k,
+                                        double* precise) {
+  // f exactly as the kernels compute it (one float subtraction per component).
+  *fx = origin[0] - cx;
+  *fy = origin[1] - cy;
+  *fz = origin[2] - cz;
+  // |f|² as dot() computes it in the kernels: three products, summed left
+  // to right, no fused operation (the build has -ffp-contract=off).
+  *f2 = *fx * *fx + *fy * *fy + *fz * *fz;
+  const double d2 = double(*fx) * *fx + double(*fy) * *fy + double(*fz) * *fz;
+  const double r2 = double(radius2);
+  // Slack of 2^-18 (|f|² + r²) + 2^-100: far above the float errors of the
+  // exact test, as in StableMethod's own filter; beyond |f|² = 2^100 (where
+  // float products could overflow) k = inf, so the filter never rejects.
+  *k = d2 < 0x1p100 ? float(r2 - d2 + (d2 + std::fabs(r2)) * 0x1p-18 + 0x1p-100)
+                    : std::numeric_limits<float>::infinity();
+  if (precise == nullptr) return;
+  // PreciseMethod's per-lane steps, once: f = o - c in double from the
+  // floats, then |f|² - r² and r², products summed left to right.
+  precise[0] = double(origin[0]) - double(cx);
+  precise[1] = double(origin[1]) - double(cy);
+  precise[2] = double(origin[2]) - double(cz);
+  const double r = double(radius);
+  precise[3] = (precise[0] * precise[0] + precise[1] * precise[1] + precise[2] * precise[2]) - r * r;
+  precise[4] = r * r;
+}
+
 /// Fills `storage` with the scene's spheres seen from `origin` and points
 /// `out` at it; the doubles only for the method that reads them (precise).
 /// Throws std::bad_alloc when the storage cannot be allocated.

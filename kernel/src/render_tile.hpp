@@ -7,6 +7,7 @@
 #include "camera_rays.hpp"
 #include "accel.hpp"
 #include "shade.hpp"
+#include "bvh/tile_scene.hpp"
 #include "tile_cull.hpp"
 
 namespace raypack::RAYPACK_ISA {
@@ -18,13 +19,18 @@ inline void render_tile(const detail::SceneView& scene, const detail::CameraFram
   constexpr std::size_t W = kWidth<Lane>;
   using Block = PacketBlock<Lane>;
   const BlockOffsets<Lane> offsets;
-  // Brute force: the spheres this tile's rays can reach; none, the background.
+  // The spheres this tile's rays can reach (brute force: a list of the
+  // scene's; BVH: a small scene of its own when they are few); none, the
+  // background.
   uint32_t listed[kTileCullMax];
   uint32_t listed_count = 0;
   const bool culled = scene.bvh == nullptr && scene.sphere_count <= kTileCullMax;
-  if (culled) {
-    if (scene.sphere_count != 0)
+  TileScene tile_scene;
+  const bool own_scene = scene.bvh != nullptr && bvh_tile_scene<Method, Lane>(*scene.bvh, cam, tile_planes<Method>(cam, tile), tile_scene);
+  if (culled || own_scene) {
+    if (culled && scene.sphere_count != 0)
       listed_count = tile_spheres<Lane>(scene, cam.spheres, tile_planes<Method>(cam, tile), listed);
+    if (own_scene) listed_count = uint32_t(tile_scene.count);
     if (listed_count == 0) {
       for (uint32_t y = tile.y0; y < tile.y1; ++y) {
         float* out = rgb + (std::size_t(y) * cam.width + tile.x0) * 3;
@@ -40,7 +46,9 @@ inline void render_tile(const detail::SceneView& scene, const detail::CameraFram
     for (uint32_t x = tile.x0; x < tile.x1; x += Block::kCols) {
       const RayPacket<Lane> ray = primary_rays(cam, offsets, x, y, tile.x1, tile.y1);
       HitPacket<Lane> hit = no_hit(ray);
-      if (culled) {
+      if (own_scene) {
+        tile_scene_nearest<Method>(tile_scene, ray, hit);
+      } else if (culled) {
         trace_nearest_listed<Method>(scene, cam.spheres, listed, listed_count, ray, hit);
       } else {
         trace_nearest_camera<Method>(scene, cam.spheres, ray, hit);
