@@ -76,12 +76,15 @@ TEST_P(BvhAgreement, RenderedImagesAreIdentical) {
   }
 }
 
-// Brute-force renders cull spheres per 16x16 tile (kernel/src/tile_cull.hpp):
-// a sphere only the edge rays of a tile graze must survive. Tiny spheres
-// (0.2 to 1.5 pixels across) are centred within two pixels of the tile
-// boundaries of a wide, tilted camera, with one sphere holding the camera and
-// some behind it; the culled brute-force image must equal the BVH's, bit for
-// bit, for every method (the BVH culls with its own boxes).
+// Renders cull spheres per 16x16 tile with the tile's pyramid: brute force
+// (kernel/src/tile_cull.hpp, up to 1,024 spheres) and the BVH (its tile
+// scenes, bvh/tile_scene.hpp). A sphere only the edge rays of a tile graze
+// must survive. Tiny spheres (0.2 to 1.5 pixels across) are centred within
+// two pixels of the tile boundaries of a wide, tilted camera, with one sphere
+// holding the camera and some behind it. The same scene with 400 more
+// spheres far behind the camera and below everything (seen by no ray, in no
+// shadow ray's way) has more than 1,024, so brute force tests every sphere
+// in every packet: all four images must be the same bits, for every method.
 TEST_P(BvhAgreement, TileCullingKeepsSpheresAtTileEdges) {
   RAYPACK_SKIP_IF_UNSUPPORTED(GetParam());
   Camera cam;
@@ -143,6 +146,16 @@ TEST_P(BvhAgreement, TileCullingKeepsSpheresAtTileEdges) {
   light.direction[0] = 0.3f, light.direction[1] = -1.f, light.direction[2] = -0.2f;
   desc.lights.push_back(light);
   const Scene scene = scene_of(desc);
+  tools::SceneDesc more = desc;
+  for (int i = 0; i < 400; ++i) {
+    Sphere sp;
+    for (int k = 0; k < 3; ++k) sp.center[k] = float(cam.pos[k] - fwd[k] * 5000.0 + uniform(-50, 50));
+    sp.center[1] = float(-5000.0 + uniform(-50, 50));
+    sp.radius = 1.f;
+    more.spheres.push_back(sp);
+  }
+  ASSERT_GT(more.spheres.size(), 1024u);  // kTileCullMax: brute force without the tile lists
+  const Scene unculled = scene_of(more);
   for (Shading shading : {Shading::Facing, Shading::Lambert}) {
     for (Method m : kMethods) {
       RenderOptions o;
@@ -151,13 +164,23 @@ TEST_P(BvhAgreement, TileCullingKeepsSpheresAtTileEdges) {
       o.shading = shading;
       o.threads = 1;
       o.accel = Accel::Brute;
+      const std::vector<float> every = render_image(unculled, cam, o);
       const std::vector<float> brute = render_image(scene, cam, o);
       o.accel = Accel::Bvh;
       const std::vector<float> bvh = render_image(scene, cam, o);
-      ASSERT_EQ(brute.size(), bvh.size());
-      std::size_t differ = 0;
-      for (std::size_t i = 0; i < brute.size(); ++i) differ += float_bits(brute[i]) != float_bits(bvh[i]);
-      EXPECT_EQ(differ, 0u) << method_name(m) << ": image values differing";
+      const std::vector<float> bvh_more = render_image(unculled, cam, o);
+      ASSERT_EQ(every.size(), brute.size());
+      ASSERT_EQ(every.size(), bvh.size());
+      ASSERT_EQ(every.size(), bvh_more.size());
+      std::size_t differ[3] = {0, 0, 0};
+      for (std::size_t i = 0; i < every.size(); ++i) {
+        differ[0] += float_bits(brute[i]) != float_bits(every[i]);
+        differ[1] += float_bits(bvh[i]) != float_bits(every[i]);
+        differ[2] += float_bits(bvh_more[i]) != float_bits(every[i]);
+      }
+      EXPECT_EQ(differ[0], 0u) << method_name(m) << ": culled brute force against every sphere";
+      EXPECT_EQ(differ[1], 0u) << method_name(m) << ": BVH tile scenes against every sphere";
+      EXPECT_EQ(differ[2], 0u) << method_name(m) << ": BVH tile scenes (more spheres) against every sphere";
     }
   }
 }
