@@ -52,6 +52,12 @@ const char* xsimd_version() {
   return RAYPACK_STR(XSIMD_VERSION_MAJOR) "." RAYPACK_STR(XSIMD_VERSION_MINOR) "." RAYPACK_STR(XSIMD_VERSION_PATCH);
 }
 
-std::size_t bvh_crossover() { return detail::kBvhCrossover; }
+std::size_t bvh_crossover(Isa isa) {
+  if (isa == Isa::Auto) {
+    Isa chosen = Isa::Scalar;
+    isa = resolve_isa(Isa::Auto, &chosen).ok() ? chosen : Isa::Scalar;
+  }
+  return detail::crossover_for(isa);
+}
 
 }  // namespace raypack

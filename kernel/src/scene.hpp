@@ -56,7 +56,8 @@ struct SceneView {
   std::size_t shadow_grid_count;
 };
 
-/// The view for one call; `accel` decides whether it carries the BVH.
-SceneView view_of(const SceneData& data, Accel accel = Accel::Auto);
+/// The view for one call on `isa` (resolved, not Auto); `accel` decides
+/// whether it carries the BVH.
+SceneView view_of(const SceneData& data, Accel accel, Isa isa);
 
 }  // namespace raypack::detail

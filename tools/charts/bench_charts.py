@@ -49,22 +49,25 @@ def rays_vs_spheres(results, context, out_path, threads=1):
         ax.plot([p[0] for p in pts], [p[1] for p in pts], style, color=colour, marker="o",
                 label=path.replace(".stable.", " "))
     # Auto: what Accel::Auto picks at each size (brute force up to the
-    # crossover the benchmark context records, the BVH above it), drawn from
-    # the same points as a wide translucent line, and the crossover marked.
+    # crossover the benchmark context records for the ISA, the BVH above it),
+    # drawn from the same points as a wide translucent line, and the auto
+    # ISA's crossover marked.
     crossover = context.get("bvh_crossover")
     if crossover is not None:
         crossover = int(crossover)
         for isa in ("scalar", "avx2", "avx512"):
+            isa_crossover = int(context.get(f"bvh_crossover_{isa}", crossover))
             brute = dict(lines.get(f"raypack {isa}.stable.brute", []))
             bvh = dict(lines.get(f"raypack {isa}.stable.bvh", []))
-            pts = sorted((n, brute[n] if n <= crossover else bvh[n])
-                         for n in set(brute) | set(bvh) if (brute if n <= crossover else bvh).get(n))
+            pts = sorted((n, brute[n] if n <= isa_crossover else bvh[n])
+                         for n in set(brute) | set(bvh) if (brute if n <= isa_crossover else bvh).get(n))
             if len(pts) > 1:
                 _, colour = line_style(f"raypack {isa}.stable.brute")
                 ax.plot([p[0] for p in pts], [p[1] for p in pts], "-", color=colour, linewidth=6, alpha=0.25,
                         label=f"raypack {isa} auto")
         ax.axvline(crossover, color="grey", linestyle=":", linewidth=1)
-        ax.annotate(f"auto: BVH above {crossover}", (crossover, 0.02), xycoords=("data", "axes fraction"),
+        ax.annotate(f"auto: BVH above {crossover} (scalar: {context.get('bvh_crossover_scalar', crossover)})",
+                    (crossover, 0.02), xycoords=("data", "axes fraction"),
                     rotation=90, fontsize=8, color="grey", ha="right", va="bottom")
     ax.set_xscale("log")
     ax.set_yscale("log")

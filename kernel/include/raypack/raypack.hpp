@@ -198,9 +198,11 @@ unsigned isa_width(Isa isa);
 /// The CPU's brand string (CPUID), e.g. for benchmark context.
 std::string cpu_name();
 
-/// Accel::Auto uses the BVH for scenes with more spheres than this (measured
-/// crossover of brute force and the BVH; see the README).
-std::size_t bvh_crossover();
+/// Accel::Auto uses the BVH for scenes with more spheres than this on `isa`
+/// (Auto: the path Auto picks here): the measured crossover of brute force
+/// and the BVH, 128 spheres on the SIMD paths and 16 on the scalar one (see
+/// the README).
+std::size_t bvh_crossover(Isa isa = Isa::Auto);
 
 const char* version();
 const char* xsimd_version();

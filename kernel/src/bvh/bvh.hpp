@@ -83,21 +83,24 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
                                const float* cz, const float* radius, const float* radius2,
                                unsigned threads);
 
-/// Scenes with more spheres than this render faster through the BVH.
-/// Measured with brute force culling per tile (tile_cull.hpp), 1024x768,
-/// Lambert + shadows, one thread, ms brute / BVH: random-N on AVX-512 10.2 /
-/// 14.8 at 384 spheres, 12.9 / 12.7 at 512, 17.7 / 16.8 at 768, 17.3 / 14.4
-/// at 1024; AVX2 16.4 / 20.9, 18.6 / 19.7, 27.6 / 25.6, 27.1 / 25.8; scalar
-/// 224 / 211 at 512. points-N (denser on screen) crosses later: 11.5 / 22.3
-/// at 512 and 23.4 / 22.8 at 1024 on AVX-512. Before the tile culling the
-/// paths crossed near 128 spheres.
-inline constexpr std::size_t kBvhCrossover = 512;
+/// Scenes with more spheres than this render faster through the BVH, per
+/// ISA: both paths cull per 16x16 tile (brute force: tile_cull.hpp; the BVH:
+/// tile scenes, tile_scene.hpp). Measured on random-N, 1024x768, Lambert +
+/// shadows, one thread, ms brute / BVH: AVX-512 3.3 / 4.3 at 64 spheres,
+/// 4.5 / 4.7 at 128, 6.7 / 6.7 at 192, 6.2 / 5.4 at 256; AVX2 5.0 / 5.8,
+/// 6.5 / 6.4, 10.1 / 8.8, 9.5 / 7.6; scalar 10.2 / 12.2 at 8, 21.7 / 21.1 at
+/// 16, 27.6 / 22.4 at 24, 42.1 / 23.9 at 64 (its shadow rays test every
+/// sphere one ray at a time, where the BVH's shadow grid tests a few).
+inline constexpr std::size_t kBvhCrossoverSimd = 128;
+inline constexpr std::size_t kBvhCrossoverScalar = 16;
 
-/// Whether `accel` (Auto resolved by the sphere count) uses the BVH.
-inline bool uses_bvh(Accel accel, std::size_t sphere_count) {
+inline std::size_t crossover_for(Isa isa) { return isa == Isa::Scalar ? kBvhCrossoverScalar : kBvhCrossoverSimd; }
+
+/// Whether `accel` (Auto resolved by the sphere count, for the ISA the call runs on) uses the BVH.
+inline bool uses_bvh(Accel accel, std::size_t sphere_count, Isa isa) {
   if (accel == Accel::Brute) return false;
   if (accel == Accel::Bvh) return true;
-  return sphere_count > kBvhCrossover;
+  return sphere_count > crossover_for(isa);
 }
 
 }  // namespace raypack::detail
