@@ -4,7 +4,8 @@
 #            project (find_package) and a pkg-config build against it;
 #   subdir   a project that builds raypack with add_subdirectory.
 # Usage: run_install_test.sh install|subdir RAYPACK_SOURCE_DIR RAYPACK_BUILD_DIR
-# RAYPACK_LIBDIR is the build's CMAKE_INSTALL_LIBDIR (default lib).
+# RAYPACK_LIBDIR is the build's CMAKE_INSTALL_LIBDIR (default lib); RAYPACK_ISA_OPT, when
+# set, is the ISA units' optimisation flag for the add_subdirectory build.
 # CC, CXX, CFLAGS, CXXFLAGS, LDFLAGS and CMAKE_GENERATOR pass through (so a
 # sanitizer build tests consumers built with the same flags).
 set -euo pipefail
@@ -31,7 +32,9 @@ configure_and_run() {  # name, project dir, extra cmake arguments...
 }
 
 if [ "$mode" = subdir ]; then
-  configure_and_run add-subdirectory "$here/subdir_project" -DRAYPACK_SOURCE_DIR="$src"
+  # The ISA units' optimisation flag of the build under test (the sanitizer build's -O1).
+  configure_and_run add-subdirectory "$here/subdir_project" -DRAYPACK_SOURCE_DIR="$src" \
+    ${RAYPACK_ISA_OPT:+-DRAYPACK_ISA_OPT="$RAYPACK_ISA_OPT"}
   printf '\nadd_subdirectory test: built and ran (%ss)\n' "$SECONDS"
   exit 0
 fi
