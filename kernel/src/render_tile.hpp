@@ -22,14 +22,15 @@ inline void render_tile(const detail::SceneView& scene, const detail::CameraFram
   // The spheres this tile's rays can reach (brute force: a list of the
   // scene's; BVH: a small scene of its own when they are few); none, the
   // background.
+  const TilePlanes planes = tile_planes<Method>(cam, tile);
   uint32_t listed[kTileCullMax];
   uint32_t listed_count = 0;
-  const bool culled = scene.bvh == nullptr && scene.sphere_count <= kTileCullMax;
+  const bool culled = planes.valid && scene.bvh == nullptr && scene.sphere_count <= kTileCullMax;
   TileScene tile_scene;
-  const bool own_scene = scene.bvh != nullptr && bvh_tile_scene<Method, Lane>(*scene.bvh, cam, tile_planes<Method>(cam, tile), tile_scene);
+  const bool own_scene =
+      planes.valid && scene.bvh != nullptr && bvh_tile_scene<Method, Lane>(*scene.bvh, cam, planes, tile_scene);
   if (culled || own_scene) {
-    if (culled && scene.sphere_count != 0)
-      listed_count = tile_spheres<Lane>(scene, cam.spheres, tile_planes<Method>(cam, tile), listed);
+    if (culled && scene.sphere_count != 0) listed_count = tile_spheres<Lane>(scene, cam.spheres, planes, listed);
     if (own_scene) listed_count = uint32_t(tile_scene.count);
     if (listed_count == 0) {
       for (uint32_t y = tile.y0; y < tile.y1; ++y) {

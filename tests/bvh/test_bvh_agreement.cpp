@@ -1,6 +1,7 @@
 // The BVH against brute force on random scenes: every method, every ISA,
 // camera-like, scattered and parallel rays, and whole rendered images. A
 // double-precision reference checks that the agreed hits are real hits.
+#include <algorithm>
 #include <cmath>
 
 #include "bvh_rays.hpp"
@@ -84,7 +85,10 @@ TEST_P(BvhAgreement, RenderedImagesAreIdentical) {
 // holding the camera and some behind it. The same scene with 400 more
 // spheres far behind the camera and below everything (seen by no ray, in no
 // shadow ray's way) has more than 1,024, so brute force tests every sphere
-// in every packet: all four images must be the same bits, for every method.
+// in every camera packet: all four images must be the same bits, for every
+// method. (The far spheres widen the scene, so naive's and geometric's
+// larger margins overflow most BVH tile scenes there: for those methods the
+// fourth image mostly checks the per-packet walk.)
 TEST_P(BvhAgreement, TileCullingKeepsSpheresAtTileEdges) {
   RAYPACK_SKIP_IF_UNSUPPORTED(GetParam());
   Camera cam;
@@ -181,6 +185,80 @@ TEST_P(BvhAgreement, TileCullingKeepsSpheresAtTileEdges) {
       EXPECT_EQ(differ[0], 0u) << method_name(m) << ": culled brute force against every sphere";
       EXPECT_EQ(differ[1], 0u) << method_name(m) << ": BVH tile scenes against every sphere";
       EXPECT_EQ(differ[2], 0u) << method_name(m) << ": BVH tile scenes (more spheres) against every sphere";
+    }
+  }
+}
+
+// The tile culling at extreme cameras: a field of view so narrow that a
+// tile's corner rays are nearly (1e-6 degrees) or exactly (1e-14) the same
+// doubles, and a 65,536-pixel row (the widest culled) seen over 170 degrees.
+// Each scene is also rendered with 1,100 spheres out of sight added, which
+// brute force tests without culling; the images must agree bit for bit.
+TEST_P(BvhAgreement, TileCullingAtExtremeCameras) {
+  RAYPACK_SKIP_IF_UNSUPPORTED(GetParam());
+  struct Case {
+    float vfov;
+    uint32_t width, height;
+    float spread;  // how far off the axis the small spheres lie, per unit of distance
+  };
+  const Case cases[] = {{1e-14f, 48, 32, 1e-16f}, {1e-6f, 48, 32, 1e-8f}, {170.f, 65536, 2, 8.f}};
+  for (const Case& c : cases) {
+    // At the origin, looking along a diagonal: the corner rays' tiny
+    // differences then sit on top of components near 1.
+    Camera cam;
+    const double fwd[3] = {0.6, 0.48, -0.64};  // unit
+    for (int k = 0; k < 3; ++k) cam.look_at[k] = float(fwd[k] * 4.0);
+    cam.vfov_deg = c.vfov;
+    cam.width = c.width, cam.height = c.height;
+    tools::SceneDesc desc;
+    desc.name = "extreme camera";
+    uint64_t state = 99;
+    auto uniform = [&](double lo, double hi) {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      return lo + (hi - lo) * double(state >> 11) * 0x1p-53;
+    };
+    Sphere ahead;
+    for (int k = 0; k < 3; ++k) ahead.center[k] = float(fwd[k] * 10.0);
+    ahead.radius = float(std::max(10.0 * c.spread * 0.3, 1e-4));  // over the float rays' rounding
+    desc.spheres.push_back(ahead);
+    for (int i = 0; i < 300; ++i) {
+      Sphere sp;
+      const double dist = uniform(2.0, 20.0);
+      const double off = dist * c.spread;
+      for (int k = 0; k < 3; ++k) sp.center[k] = float(fwd[k] * dist + off * uniform(-1, 1));
+      sp.radius = float(off * uniform(0.05, 0.3));
+      desc.spheres.push_back(sp);
+    }
+    DistantLight light;
+    light.direction[0] = 0.2f, light.direction[1] = -1.f, light.direction[2] = -0.3f;
+    desc.lights.push_back(light);
+    tools::SceneDesc more = desc;
+    for (int i = 0; i < 1100; ++i) {
+      Sphere sp;
+      sp.center[0] = float(uniform(-50, 50)), sp.center[1] = float(-5000.0 + uniform(-50, 50));
+      sp.center[2] = float(5000.0 + uniform(-50, 50));
+      more.spheres.push_back(sp);
+    }
+    const Scene scene = scene_of(desc), unculled = scene_of(more);
+    for (Method m : {Method::Stable, Method::Precise}) {
+      RenderOptions o;
+      o.isa = GetParam();
+      o.method = m;
+      o.threads = 2;
+      o.accel = Accel::Brute;
+      const std::vector<float> every = render_image(unculled, cam, o);
+      const std::vector<float> brute = render_image(scene, cam, o);
+      o.accel = Accel::Bvh;
+      const std::vector<float> bvh = render_image(scene, cam, o);
+      std::size_t hits = 0, differ[2] = {0, 0};
+      for (std::size_t i = 0; i < every.size(); ++i) {
+        hits += every[i] != desc.background[i % 3];
+        differ[0] += float_bits(brute[i]) != float_bits(every[i]);
+        differ[1] += float_bits(bvh[i]) != float_bits(every[i]);
+      }
+      EXPECT_GT(hits, 0u) << "vfov " << c.vfov << ": the spheres should be seen";
+      EXPECT_EQ(differ[0], 0u) << "vfov " << c.vfov << " " << method_name(m) << ": culled brute force";
+      EXPECT_EQ(differ[1], 0u) << "vfov " << c.vfov << " " << method_name(m) << ": BVH tile scenes";
     }
   }
 }

@@ -2,8 +2,9 @@
 // packet towards one distant light share their direction, so the packet is a
 // beam (an origin box swept along one direction). The beam culls the scene's
 // spheres 8 at a time with the BVH's interval test (bvh/interval.hpp), and
-// only the spheres it can reach get the method's per-lane test: the default
-// scene's shadow packets tested all six other spheres lane by lane before.
+// only the spheres it can reach get the method's per-lane test. Scenes of
+// fewer than kParallelCullMin spheres (the default scene's 7) keep the
+// per-lane loop, which costs less there.
 #pragma once
 
 #include <algorithm>
