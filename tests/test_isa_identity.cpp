@@ -81,13 +81,6 @@ TEST_P(IsaIdentityTest, OccludedEqualsScalar) {
   }
 }
 
-/// Number of floats whose bits differ between two images.
-std::size_t differing_floats(const std::vector<float>& a, const std::vector<float>& b) {
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) n += float_bits(a[i]) != float_bits(b[i]);
-  return n;
-}
-
 void expect_render_equals_scalar(Isa isa, const tools::SceneDesc& desc, uint32_t width, uint32_t height) {
   const Scene scene = scene_of(desc);
   Camera camera = desc.camera;

@@ -44,6 +44,13 @@ inline uint32_t float_bits(float f) {
   return u;
 }
 
+/// Number of floats whose bits differ between two images of the same size.
+inline std::size_t differing_floats(const std::vector<float>& a, const std::vector<float>& b) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) n += float_bits(a[i]) != float_bits(b[i]);
+  return n;
+}
+
 /// Distance in units in the last place between a float and a double value,
 /// measured at the double's magnitude (ulp of float at |expected|).
 double ulps_from(float got, double expected);

@@ -70,9 +70,7 @@ TEST_P(BvhAgreement, RenderedImagesAreIdentical) {
       o.accel = Accel::Bvh;
       const std::vector<float> bvh = render_image(scene, cam, o);
       ASSERT_EQ(brute.size(), bvh.size());
-      std::size_t differ = 0;
-      for (std::size_t i = 0; i < brute.size(); ++i) differ += float_bits(brute[i]) != float_bits(bvh[i]);
-      EXPECT_EQ(differ, 0u) << desc.name << " " << method_name(m) << ": image values differing";
+      EXPECT_EQ(differing_floats(brute, bvh), 0u) << desc.name << " " << method_name(m) << ": image values differing";
     }
   }
 }
@@ -176,15 +174,9 @@ TEST_P(BvhAgreement, TileCullingKeepsSpheresAtTileEdges) {
       ASSERT_EQ(every.size(), brute.size());
       ASSERT_EQ(every.size(), bvh.size());
       ASSERT_EQ(every.size(), bvh_more.size());
-      std::size_t differ[3] = {0, 0, 0};
-      for (std::size_t i = 0; i < every.size(); ++i) {
-        differ[0] += float_bits(brute[i]) != float_bits(every[i]);
-        differ[1] += float_bits(bvh[i]) != float_bits(every[i]);
-        differ[2] += float_bits(bvh_more[i]) != float_bits(every[i]);
-      }
-      EXPECT_EQ(differ[0], 0u) << method_name(m) << ": culled brute force against every sphere";
-      EXPECT_EQ(differ[1], 0u) << method_name(m) << ": BVH tile scenes against every sphere";
-      EXPECT_EQ(differ[2], 0u) << method_name(m) << ": BVH tile scenes (more spheres) against every sphere";
+      EXPECT_EQ(differing_floats(brute, every), 0u) << method_name(m) << ": culled brute force against every sphere";
+      EXPECT_EQ(differing_floats(bvh, every), 0u) << method_name(m) << ": BVH tile scenes against every sphere";
+      EXPECT_EQ(differing_floats(bvh_more, every), 0u) << method_name(m) << ": BVH tile scenes (more spheres) against every sphere";
     }
   }
 }
@@ -250,15 +242,11 @@ TEST_P(BvhAgreement, TileCullingAtExtremeCameras) {
       const std::vector<float> brute = render_image(scene, cam, o);
       o.accel = Accel::Bvh;
       const std::vector<float> bvh = render_image(scene, cam, o);
-      std::size_t hits = 0, differ[2] = {0, 0};
-      for (std::size_t i = 0; i < every.size(); ++i) {
-        hits += every[i] != desc.background[i % 3];
-        differ[0] += float_bits(brute[i]) != float_bits(every[i]);
-        differ[1] += float_bits(bvh[i]) != float_bits(every[i]);
-      }
+      std::size_t hits = 0;
+      for (std::size_t i = 0; i < every.size(); ++i) hits += every[i] != desc.background[i % 3];
       EXPECT_GT(hits, 0u) << "vfov " << c.vfov << ": the spheres should be seen";
-      EXPECT_EQ(differ[0], 0u) << "vfov " << c.vfov << " " << method_name(m) << ": culled brute force";
-      EXPECT_EQ(differ[1], 0u) << "vfov " << c.vfov << " " << method_name(m) << ": BVH tile scenes";
+      EXPECT_EQ(differing_floats(brute, every), 0u) << "vfov " << c.vfov << " " << method_name(m) << ": culled brute force";
+      EXPECT_EQ(differing_floats(bvh, every), 0u) << "vfov " << c.vfov << " " << method_name(m) << ": BVH tile scenes";
     }
   }
 }
