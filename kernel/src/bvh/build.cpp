@@ -86,9 +86,19 @@ class Builder {
   /// node and leaf references by where it lands; returns its root's index.
   uint32_t splice(const Bvh& sub);
 
+  /// A range's box and centroid box, from its spheres (in blocks on the
+  /// builder's threads for a big range: min and max do not depend on order).
   void bounds(Range& r) const {
     Bounds b;
-    for (uint32_t i = r.begin; i < r.end; ++i) b.grow(prims_[i].lo4(), prims_[i].hi4());
+    if (r.size() < kBlockedRange || threads_ == 1) {
+      for (uint32_t i = r.begin; i < r.end; ++i) b.grow(prims_[i].lo4(), prims_[i].hi4());
+    } else {
+      std::vector<Bounds> partial(threads_);
+      for_each_block(r.size(), threads_, [&](uint32_t b0, uint32_t b1, unsigned w) {
+        for (uint32_t i = r.begin + b0; i < r.begin + b1; ++i) partial[w].grow(prims_[i].lo4(), prims_[i].hi4());
+      });
+      for (const Bounds& p : partial) b.grow(p);
+    }
     b.store(r);
   }
 
@@ -187,36 +197,45 @@ Split Builder::find_split(const Range& r, std::size_t depth) const {
     });
     for (const Bins& p : partial) bins.merge(p);
   }
+  // The sweeps run the three axes side by side, lane k axis k: cost[b] is the
+  // float part of the cost of cutting before bin b, scanned axis by axis after.
   const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
   const __m128 ninf = _mm_sub_ps(_mm_setzero_ps(), inf);
   const auto& bin = bins.box;
-  const auto& bin_count = bins.count;
   const AreaScale area(r.box);
   const float inv_area = 1.f / std::max(area.half_area(r.box), std::numeric_limits<float>::min());
+  alignas(16) float right_cost[kBins][4], cost[kBins][4];
+  alignas(16) uint32_t left_count[kBins][4];
+  __m128 acc_lo[3] = {inf, inf, inf}, acc_hi[3] = {ninf, ninf, ninf};
+  __m128i n = _mm_setzero_si128();
+  for (int b = nb - 1; b > 0; --b) {
+    for (int k = 0; k < 3; ++k) acc_lo[k] = _mm_min_ps(acc_lo[k], bin[k][b].lo), acc_hi[k] = _mm_max_ps(acc_hi[k], bin[k][b].hi);
+    n = _mm_add_epi32(n, _mm_load_si128(reinterpret_cast<const __m128i*>(bins.count[b])));
+    const __m128 empty = _mm_castsi128_ps(_mm_cmpeq_epi32(n, _mm_setzero_si128()));
+    _mm_store_ps(right_cost[b], _mm_andnot_ps(empty, _mm_mul_ps(area.half_area3(acc_lo, acc_hi), _mm_cvtepi32_ps(n))));
+  }
+  for (int k = 0; k < 3; ++k) acc_lo[k] = inf, acc_hi[k] = ninf;
+  n = _mm_setzero_si128();
+  const __m128 inv = _mm_set1_ps(inv_area);
+  for (int b = 1; b < nb; ++b) {
+    for (int k = 0; k < 3; ++k) acc_lo[k] = _mm_min_ps(acc_lo[k], bin[k][b - 1].lo), acc_hi[k] = _mm_max_ps(acc_hi[k], bin[k][b - 1].hi);
+    n = _mm_add_epi32(n, _mm_load_si128(reinterpret_cast<const __m128i*>(bins.count[b - 1])));
+    _mm_store_si128(reinterpret_cast<__m128i*>(left_count[b]), n);
+    const __m128 left = _mm_mul_ps(area.half_area3(acc_lo, acc_hi), _mm_cvtepi32_ps(n));
+    _mm_store_ps(cost[b], _mm_mul_ps(_mm_add_ps(left, _mm_load_ps(right_cost[b])), inv));
+  }
+  int best_axis = -1, best_bin = 0;
+  double best_cost = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 3; ++k) {
     if (scale[k] == 0.f) continue;
-    float right_cost[kBins];
-    __m128 acc_lo = inf, acc_hi = ninf;
-    uint32_t n = 0;
-    for (int b = nb - 1; b > 0; --b) {
-      acc_lo = _mm_min_ps(acc_lo, bin[k][b].lo), acc_hi = _mm_max_ps(acc_hi, bin[k][b].hi);
-      n += bin_count[k][b];
-      right_cost[b] = n == 0 ? 0.f : area.half_area(acc_lo, acc_hi) * float(n);
-    }
-    acc_lo = inf, acc_hi = ninf;
-    uint32_t nl = 0;
     for (int b = 1; b < nb; ++b) {
-      acc_lo = _mm_min_ps(acc_lo, bin[k][b - 1].lo), acc_hi = _mm_max_ps(acc_hi, bin[k][b - 1].hi);
-      nl += bin_count[k][b - 1];
-      if (nl == 0 || nl == r.size()) continue;
-      const double cost = kTraversalCost + double((area.half_area(acc_lo, acc_hi) * float(nl) + right_cost[b]) * inv_area);
-      if (cost < best.cost) best = Split{k, b, cost, nb};
+      if (left_count[b][k] == 0 || left_count[b][k] == r.size()) continue;
+      const double c = kTraversalCost + double(cost[b][k]);
+      if (c < best_cost) best_axis = k, best_bin = b, best_cost = c;
     }
   }
+  if (best_axis >= 0) best = Split{best_axis, best_bin, best_cost, nb};
   if (best.axis < 0) return Split{0, -1, kTraversalCost + double(r.size())};  // all centroids equal
-  for (int b = 0; b < nb; ++b) {
-    (b < best.bin ? best.left : best.right).grow(bin[best.axis][b]);
-  }
   return best;
 }
 
@@ -294,13 +313,8 @@ void Builder::apply_split(const Range& r, const Split& s, Range& left, Range& ri
   }
   left = Range{r.begin, mid, {}, {}};
   right = Range{mid, r.end, {}, {}};
-  if (binned) {
-    s.left.store(left);  // a binned split has both sides' bounds from its bins
-    s.right.store(right);
-  } else {
-    bounds(left);
-    bounds(right);
-  }
+  bounds(left);
+  bounds(right);
 }
 
 std::size_t Builder::plan_node(const Child& first, std::size_t depth, Child (&children)[kBvhWidth]) {

@@ -79,6 +79,19 @@ class AreaScale {
   float half_area(const Box& b) const {
     return half_area(_mm_setr_ps(b.lo[0], b.lo[1], b.lo[2], 0.f), _mm_setr_ps(b.hi[0], b.hi[1], b.hi[2], 0.f));
   }
+  /// Three boxes' half areas at once, lane k that of box k (lane 3 is 0): the
+  /// extents transposed so each lane is one box. The same operations in the
+  /// same order as half_area(lo, hi), so the same bits.
+  __m128 half_area3(const __m128 (&lo)[3], const __m128 (&hi)[3]) const {
+    __m128 d[3];
+    for (int k = 0; k < 3; ++k)
+      d[k] = _mm_max_ps(floor_, _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(hi[k], half_), _mm_mul_ps(lo[k], half_)), inv_));
+    const __m128 zero = _mm_setzero_ps();
+    const __m128 t0 = _mm_unpacklo_ps(d[0], d[1]), t1 = _mm_unpacklo_ps(d[2], zero);  // x0 x1 y0 y1, x2 0 y2 0
+    const __m128 t2 = _mm_unpackhi_ps(d[0], d[1]), t3 = _mm_unpackhi_ps(d[2], zero);  // z0 z1 . ., z2 0 . .
+    const __m128 dx = _mm_movelh_ps(t0, t1), dy = _mm_movehl_ps(t1, t0), dz = _mm_movelh_ps(t2, t3);
+    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dy), _mm_mul_ps(dy, dz)), _mm_mul_ps(dz, dx));
+  }
 
  private:
   __m128 half_, inv_, floor_;
@@ -108,19 +121,31 @@ struct Bounds {
   }
 };
 
-/// Bins of one range on each axis, as SSE boxes (x, y, z, unused): the box
-/// of the spheres in each bin, the box of their doubled centroids (so a
-/// split's two sides get their bounds from the bins, not from another pass)
-/// and how many there are. Filling them is the hot loop of the build; a bin's
-/// four boxes sit together, so each axis needs one address.
+/// A box being grown, as SSE rows (x, y, z, unused); no initial value.
+struct Box4 {
+  __m128 lo, hi;
+  void clear() {
+    lo = _mm_set1_ps(std::numeric_limits<float>::infinity());
+    hi = _mm_sub_ps(_mm_setzero_ps(), lo);
+  }
+  void grow(__m128 plo, __m128 phi) { lo = _mm_min_ps(lo, plo), hi = _mm_max_ps(hi, phi); }
+  void grow(const Box4& o) { grow(o.lo, o.hi); }
+};
+
+/// Bins of one range on each axis: the box of the spheres in each bin and
+/// how many there are. Filling them is the hot loop of the build. The sides
+/// of the split chosen get their bounds from a pass over their spheres
+/// (Builder::bounds): bins that also kept centroid boxes cost more than that.
 struct Bins {
   Bins(int bins, const float (&centroid_lo)[3], const float (&scale)[3])
       : nb(bins),
         cmin(_mm_setr_ps(centroid_lo[0], centroid_lo[1], centroid_lo[2], 0.f)),
         cscale(_mm_setr_ps(scale[0], scale[1], scale[2], 0.f)),
         top(_mm_set1_ps(float(bins - 1))) {
-    for (int k = 0; k < 3; ++k)
-      for (int b = 0; b < nb; ++b) count[k][b] = 0;
+    for (int b = 0; b < nb; ++b) {
+      for (int k = 0; k < 3; ++k) box[k][b].clear();
+      for (int k = 0; k < 4; ++k) count[b][k] = 0;
+    }
   }
   void add(const Prim* first, const Prim* last) {
     for (const Prim* p = first; p != last; ++p) {
@@ -133,20 +158,20 @@ struct Bins {
       alignas(16) int32_t b[4];
       _mm_store_si128(reinterpret_cast<__m128i*>(b), bin);
       for (int k = 0; k < 3; ++k) {
-        box[k][b[k]].grow(plo, phi, c);
-        ++count[k][b[k]];
+        box[k][b[k]].grow(plo, phi);
+        ++count[b[k]][k];
       }
     }
   }
   void merge(const Bins& o) {
     for (int k = 0; k < 3; ++k)
-      for (int b = 0; b < nb; ++b) box[k][b].grow(o.box[k][b]), count[k][b] += o.count[k][b];
+      for (int b = 0; b < nb; ++b) box[k][b].grow(o.box[k][b]), count[b][k] += o.count[b][k];
   }
 
   int nb;
   __m128 cmin, cscale, top;
-  Bounds box[3][kBins];
-  uint32_t count[3][kBins];
+  Box4 box[3][kBins];  ///< bins [0, nb) are set
+  alignas(16) uint32_t count[kBins][4];  ///< [bin][axis]: one row of counts per bin (lane 3 unused)
 };
 
 /// How a range splits: bins [0, bin) of `axis` go left, or with bins == 0 the
@@ -159,31 +184,21 @@ struct Split {
   int bin = 0;
   double cost = std::numeric_limits<double>::infinity();  ///< relative to the range's area
   int bins = kBins;  ///< how many bins the range was cut into (0: sorted, exact)
-  Bounds left, right;  ///< of the two sides, for a binned split (from its bins)
 };
 
-/// Orders a small range by doubled centroid on `axis`, ties by scene index:
-/// order[rank] = position in the range.
-inline void sort_small(const Prim* prims, const Range& r, int axis, uint32_t* order) {
-  // Each sphere's place is the number of spheres before it, counted 8 at a
-  // time in SSE: no data-dependent branch (an insertion sort mispredicted
-  // about once a sphere). Unused slots hold NaN keys, which nothing precedes.
+/// Ranks up to 8 keys, ties by id: order[rank] = position. Each key's place
+/// is the number of keys before it, counted 8 at a time in SSE: no
+/// data-dependent branch (an insertion sort mispredicted about once a
+/// sphere). Slots past n hold NaN keys, which nothing precedes.
+inline void rank_small(const float (&key)[8], const int32_t (&id)[8], uint32_t n, uint32_t* order) {
   static constexpr auto kBitCount = [] {
     struct Table { uint8_t v[256]; } t{};
     for (int i = 0; i < 256; ++i) t.v[i] = uint8_t((i & 1) + (i >> 1 & 1) + (i >> 2 & 1) + (i >> 3 & 1) + (i >> 4 & 1) + (i >> 5 & 1) + (i >> 6 & 1) + (i >> 7 & 1));
     return t;
   }();
-  static_assert(kExactSplit == 8, "sort_small compares 8 keys in two SSE rows");
-  const uint32_t n = r.size();
-  alignas(16) float key[8];
-  alignas(16) int32_t id[8];
-  for (uint32_t i = 0; i < 8; ++i) {
-    key[i] = i < n ? prims[r.begin + i].centroid2(axis) : std::numeric_limits<float>::quiet_NaN();
-    id[i] = i < n ? int32_t(prims[r.begin + i].id) : 0;  // ids fit: count <= BvhRef::kFirstMask
-  }
-  const __m128 k0 = _mm_load_ps(key), k1 = _mm_load_ps(key + 4);
-  const __m128i i0 = _mm_load_si128(reinterpret_cast<const __m128i*>(id));
-  const __m128i i1 = _mm_load_si128(reinterpret_cast<const __m128i*>(id + 4));
+  const __m128 k0 = _mm_loadu_ps(key), k1 = _mm_loadu_ps(key + 4);
+  const __m128i i0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(id));
+  const __m128i i1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(id + 4));
   for (uint32_t i = 0; i < n; ++i) {
     const __m128 ki = _mm_set1_ps(key[i]);
     const __m128i ii = _mm_set1_epi32(id[i]);
@@ -195,37 +210,85 @@ inline void sort_small(const Prim* prims, const Range& r, int axis, uint32_t* or
   }
 }
 
+/// A small range's scene indices, 0 past its end (ids fit in int32: count <= BvhRef::kFirstMask).
+inline void small_ids(const Prim* prims, const Range& r, int32_t (&id)[8]) {
+  for (uint32_t i = 0; i < 8; ++i) id[i] = i < r.size() ? int32_t(prims[r.begin + i].id) : 0;
+}
+
+/// Orders a small range by doubled centroid on `axis`, ties by scene index:
+/// order[rank] = position in the range.
+inline void sort_small(const Prim* prims, const Range& r, int axis, uint32_t* order) {
+  static_assert(kExactSplit == 8, "sort_small ranks 8 keys in two SSE rows");
+  float key[8];
+  int32_t id[8];
+  for (uint32_t i = 0; i < 8; ++i)
+    key[i] = i < r.size() ? prims[r.begin + i].centroid2(axis) : std::numeric_limits<float>::quiet_NaN();
+  small_ids(prims, r, id);
+  rank_small(key, id, r.size(), order);
+}
+
 /// The exact SAH split of a range of at most kExactSplit spheres: every cut
-/// between them sorted by centroid, on each axis.
+/// between them sorted by centroid, on each axis. The three axes' sweeps run
+/// side by side (lane k axis k) and their costs are then scanned axis by
+/// axis, cut by cut, so ties go as in a sweep of one axis after another.
 inline Split exact_split(const Prim* prims, const Range& r) {
   const uint32_t n = r.size();
+  const Prim* p = prims + r.begin;
   const AreaScale area(r.box);
   const float inv_area = 1.f / std::max(area.half_area(r.box), std::numeric_limits<float>::min());
-  Split best;
+  if (n == 2) {
+    // One cut, the same whatever the axis (a + b is b + a in float): the
+    // first axis on which the two centroids differ.
+    for (int k = 0; k < 3; ++k)
+      if (r.centroids.lo[k] != r.centroids.hi[k]) {
+        const float a0 = area.half_area(p[0].lo4(), p[0].hi4()), a1 = area.half_area(p[1].lo4(), p[1].hi4());
+        return Split{k, 1, kTraversalCost + double((a0 * 1.f + a1 * 1.f) * inv_area), 0};
+      }
+    return Split{0, -1, kTraversalCost + double(n)};  // both centroids equal
+  }
+  __m128 lo[kExactSplit], hi[kExactSplit];
+  alignas(16) float c[kExactSplit][4];
+  for (uint32_t i = 0; i < n; ++i) {
+    lo[i] = p[i].lo4(), hi[i] = p[i].hi4();
+    _mm_store_ps(c[i], _mm_add_ps(lo[i], hi[i]));  // the sums centroid2() makes
+  }
+  int32_t id[8];
+  small_ids(prims, r, id);
+  uint32_t order[3][kExactSplit];
+  for (int k = 0; k < 3; ++k) {
+    float key[8];
+    for (uint32_t i = 0; i < 8; ++i) key[i] = i < n ? c[i][k] : std::numeric_limits<float>::quiet_NaN();
+    rank_small(key, id, n, order[k]);
+  }
+  const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  const __m128 ninf = _mm_sub_ps(_mm_setzero_ps(), inf);
+  alignas(16) float right_cost[kExactSplit][4], cost[kExactSplit][4];
+  __m128 acc_lo[3] = {inf, inf, inf}, acc_hi[3] = {ninf, ninf, ninf};
+  for (uint32_t i = n - 1; i > 0; --i) {
+    for (int k = 0; k < 3; ++k)
+      acc_lo[k] = _mm_min_ps(acc_lo[k], lo[order[k][i]]), acc_hi[k] = _mm_max_ps(acc_hi[k], hi[order[k][i]]);
+    _mm_store_ps(right_cost[i], _mm_mul_ps(area.half_area3(acc_lo, acc_hi), _mm_set1_ps(float(n - i))));
+  }
+  for (int k = 0; k < 3; ++k) acc_lo[k] = inf, acc_hi[k] = ninf;
+  const __m128 inv = _mm_set1_ps(inv_area);
+  for (uint32_t i = 1; i < n; ++i) {
+    for (int k = 0; k < 3; ++k)
+      acc_lo[k] = _mm_min_ps(acc_lo[k], lo[order[k][i - 1]]), acc_hi[k] = _mm_max_ps(acc_hi[k], hi[order[k][i - 1]]);
+    const __m128 left = _mm_mul_ps(area.half_area3(acc_lo, acc_hi), _mm_set1_ps(float(i)));
+    _mm_store_ps(cost[i], _mm_mul_ps(_mm_add_ps(left, _mm_load_ps(right_cost[i])), inv));
+  }
+  int best_axis = -1;
+  uint32_t best_cut = 0;
+  double best_cost = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 3; ++k) {
     if (r.centroids.lo[k] == r.centroids.hi[k]) continue;
-    uint32_t order[kExactSplit];
-    sort_small(prims, r, k, order);
-    float right_cost[kExactSplit];
-    Bounds right;
-    for (uint32_t i = n - 1; i > 0; --i) {
-      const Prim& p = prims[r.begin + order[i]];
-      right.grow(p.lo4(), p.hi4());
-      right_cost[i] = area.half_area(right.lo, right.hi) * float(n - i);
-    }
-    Bounds left;
     for (uint32_t i = 1; i < n; ++i) {
-      const Prim& p = prims[r.begin + order[i - 1]];
-      left.grow(p.lo4(), p.hi4());
-      const double cost = kTraversalCost + double((area.half_area(left.lo, left.hi) * float(i) + right_cost[i]) * inv_area);
-      if (cost < best.cost) best = Split{k, int(i), cost, 0};
+      const double cut = kTraversalCost + double(cost[i][k]);
+      if (cut < best_cost) best_axis = k, best_cut = i, best_cost = cut;
     }
-    // Two spheres split one way whatever the axis, at the same cost: the
-    // other axes would find the same split (the commonest exact range).
-    if (n == 2) break;
   }
-  if (best.axis < 0) best = Split{0, -1, kTraversalCost + double(n)};  // all centroids equal
-  return best;
+  if (best_axis < 0) return Split{0, -1, kTraversalCost + double(n)};  // all centroids equal
+  return Split{best_axis, int(best_cut), best_cost, 0};
 }
 
 }  // namespace raypack::detail::sah
