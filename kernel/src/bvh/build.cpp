@@ -29,11 +29,13 @@ constexpr std::size_t kSahDepthLimit = 48;
 /// Leaves this small are not split further just to fill a node's free slots.
 constexpr uint32_t kSlotLeaf = 2;
 
-/// With several threads, ranges of at least kBlockedRange spheres are binned
-/// and partitioned in blocks of kBlock, on all of them. The bins are exact
+/// With several threads, ranges of at least kBlockedRange spheres are bounded,
+/// binned and partitioned in blocks of kBlock, on all of them. The bins are exact
 /// (min, max, sums) and a partition's order never reaches the tree (see
-/// emit_leaf), so the tree is the same on any number of threads.
-constexpr uint32_t kBlock = 1u << 15;
+/// emit_leaf), so the tree is the same on any number of threads. Blocks of
+/// 2^14 built a million spheres on two threads about 10% faster than 2^15;
+/// at 65,536 spheres neither 2^13 nor 2^14 beat the serial root.
+constexpr uint32_t kBlock = 1u << 14;
 constexpr uint32_t kBlockedRange = 4 * kBlock;
 
 /// Calls fn(begin, end, worker) for the blocks of kBlock indices in [0, count)
