@@ -54,6 +54,10 @@ benchmark::internal::Benchmark* timing(benchmark::internal::Benchmark* b, unsign
   return threads > 1 ? b->UseRealTime() : b;
 }
 
+benchmark::internal::Benchmark* build_timing(benchmark::internal::Benchmark* b) {
+  return b->UseManualTime()->Unit(benchmark::kMillisecond);
+}
+
 double brute_force_frame_seconds(const std::string& scene, double tests_per_second, unsigned threads) {
   // About 0.7 occlusion rays per pixel in these scenes; each tests every sphere at worst.
   const double rays = 1024.0 * 768.0 * 1.7;

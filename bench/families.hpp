@@ -35,6 +35,13 @@ void report_frame(benchmark::State& state, const FrameStats& frame, bool with_sh
 /// Milliseconds; one-thread runs are timed by the thread's CPU time (robust
 /// when other work shares the machine), all-core runs by wall-clock time.
 benchmark::internal::Benchmark* timing(benchmark::internal::Benchmark* b, unsigned threads);
+/// The scene-build families (raypack's and Embree's): manual time in ms.
+/// Each builds its scene once untimed before the timed builds. The first
+/// build in a process takes fresh memory from the kernel and varies most: a
+/// million spheres, one thread, alone in each of five fresh processes, took
+/// raypack 330 to 571 ms and Embree 512 to 611 ms. With min_time 0.1 s the
+/// suite times a single build at that size, so it used to report that one.
+benchmark::internal::Benchmark* build_timing(benchmark::internal::Benchmark* b);
 
 /// Brute-force tests per second guessed per path, one core, for deciding what
 /// finishes in reasonable time (the guesses are low on purpose).

@@ -127,6 +127,7 @@ void bm_embree_build(benchmark::State& state, std::string scene_name, unsigned t
   // builds took the same time). The cached scenes go before any build.
   embree_cache().clear();
   const tools::SceneDesc& desc = bench_scene_desc(scene_name);
+  { const embree::EmbreeScene untimed(desc, threads); }  // the first build (build_timing in families.hpp)
   for (auto _ : state) {
     const embree::EmbreeScene e(desc, threads);
     state.SetIterationTime(e.build_seconds());
@@ -168,9 +169,7 @@ void register_baseline_families() {
   for (const std::string& scene : cfg.build_scenes)
     for (unsigned threads : cfg.thread_counts) {
       const std::string name = bench_name("build", "embree", "bvh", scene, threads);
-      benchmark::RegisterBenchmark(name.c_str(), bm_embree_build, scene, threads)
-          ->UseManualTime()
-          ->Unit(benchmark::kMillisecond);
+      build_timing(benchmark::RegisterBenchmark(name.c_str(), bm_embree_build, scene, threads));
     }
 #else
   register_skipped("render/embree/none/all/threads:1",

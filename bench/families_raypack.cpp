@@ -139,7 +139,8 @@ void bm_build(benchmark::State& state, std::string scene_name, unsigned threads)
     soa[0].push_back(sp.center[0]), soa[1].push_back(sp.center[1]), soa[2].push_back(sp.center[2]),
         soa[3].push_back(sp.radius);
   std::size_t bytes = 0;
-  for (auto _ : state) {
+  // Returns the seconds taken, or a negative number after reporting an error.
+  auto build = [&] {
     const auto start = std::chrono::steady_clock::now();
     Scene scene;
     Status st = scene.add_spheres(n, soa[0].data(), soa[1].data(), soa[2].data(), soa[3].data());
@@ -147,10 +148,16 @@ void bm_build(benchmark::State& state, std::string scene_name, unsigned threads)
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!st.ok()) {
       state.SkipWithError(("commit: " + st.message).c_str());
-      return;
+      return -1.0;
     }
-    state.SetIterationTime(seconds);
     bytes = scene.accel_bytes();
+    return seconds;
+  };
+  if (build() < 0.0) return;  // the untimed first build (build_timing in families.hpp)
+  for (auto _ : state) {
+    const double seconds = build();
+    if (seconds < 0.0) return;
+    state.SetIterationTime(seconds);
   }
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(n));
   state.counters["spheres"] = double(n);
@@ -216,9 +223,7 @@ void register_raypack_families() {
   for (const std::string& scene : cfg.build_scenes)
     for (unsigned threads : cfg.thread_counts) {
       const std::string name = bench_name("build", "raypack", "bvh", scene, threads);
-      benchmark::RegisterBenchmark(name.c_str(), bm_build, scene, threads)
-          ->UseManualTime()
-          ->Unit(benchmark::kMillisecond);
+      build_timing(benchmark::RegisterBenchmark(name.c_str(), bm_build, scene, threads));
     }
 }
 
