@@ -17,7 +17,6 @@ namespace raypack {
 namespace detail {
 namespace {
 
-constexpr uint32_t kTileSize = 16;  // pixels; a multiple of every packet block
 constexpr uint64_t kMaxPixels = uint64_t(1) << 28;
 
 Status invalid(const std::string& m) { return {StatusCode::InvalidArgument, m}; }

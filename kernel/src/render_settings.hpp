@@ -97,6 +97,10 @@ static inline void shared_origin_sphere(const float origin[3], float cx, float c
 void fill_shared_origin(const SceneView& scene, const float origin[3], Method method, SharedOriginStorage& storage,
                         SharedOriginSpheres* out);
 
+/// The side of the square tiles the renderer hands out, in pixels: a
+/// multiple of every packet block (edge tiles are smaller).
+inline constexpr uint32_t kTileSize = 16;
+
 /// A rectangle of pixels [x0, x1) x [y0, y1).
 struct TileRect {
   uint32_t x0, y0, x1, y1;

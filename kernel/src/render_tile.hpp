@@ -12,11 +12,77 @@
 
 namespace raypack::RAYPACK_ISA {
 
+/// A packet's colours into the interleaved RGB framebuffer, a block row at a
+/// time; edge blocks clip.
+template <class Lane>
+inline void store_block(const Vec3<Lane>& color, const detail::CameraFrame& cam, const detail::TileRect& tile,
+                        uint32_t x, uint32_t y, float* rgb) {
+  using Block = PacketBlock<Lane>;
+  alignas(64) float r[kWidth<Lane>], g[kWidth<Lane>], b[kWidth<Lane>];
+  store(color.x, r), store(color.y, g), store(color.z, b);
+  const uint32_t cols = std::min(Block::kCols, tile.x1 - x);
+  const uint32_t rows = std::min(Block::kRows, tile.y1 - y);
+  for (uint32_t row = 0; row < rows; ++row) {
+    float* out = rgb + (std::size_t(y + row) * cam.width + x) * 3;
+    const std::size_t k0 = std::size_t(row) * Block::kCols;
+    for (uint32_t col = 0; col < cols; ++col) {
+      out[3 * col + 0] = r[k0 + col];
+      out[3 * col + 1] = g[k0 + col];
+      out[3 * col + 2] = b[k0 + col];
+    }
+  }
+}
+
+/// A brute-force tile with its list of spheres, Lambert-shaded with shadows,
+/// in two passes: every packet's nearest hit and surface first, then the
+/// spheres that can shadow the tile's lit points (shadow/tile_casters.hpp),
+/// then the lights, whose occlusion rays test only those spheres. The same
+/// rays and the same answers as shading each packet as it is traced.
+template <class Method, class Lane>
+inline void render_tile_casting(const detail::SceneView& scene, const detail::CameraFrame& cam,
+                                const detail::RenderSettings& settings, const detail::TileRect& tile,
+                                const uint32_t* listed, uint32_t listed_count, float* rgb, uint64_t* shadow_rays) {
+  using Block = PacketBlock<Lane>;
+  constexpr std::size_t kPackets = (detail::kTileSize / Block::kRows) * (detail::kTileSize / Block::kCols);
+  const BlockOffsets<Lane> offsets;
+  HitPacket<Lane> hits[kPackets];
+  Surface<Lane> surfaces[kPackets];
+  OriginBox<Lane> boxes[TileCasters::kMaxLights];
+  std::size_t p = 0;
+  for (uint32_t y = tile.y0; y < tile.y1; y += Block::kRows) {
+    for (uint32_t x = tile.x0; x < tile.x1; x += Block::kCols, ++p) {
+      const RayPacket<Lane> ray = primary_rays(cam, offsets, x, y, tile.x1, tile.y1);
+      hits[p] = no_hit(ray);
+      trace_nearest_listed<Method>(scene, cam.spheres, listed, listed_count, ray, hits[p]);
+      surfaces[p] = surface_of<Method>(scene, settings, ray, hits[p]);
+      if (!any(surfaces[p].hit_mask)) continue;
+      for (std::size_t l = 0; l < scene.light_count; ++l) {
+        Lane cos_theta;
+        boxes[l].grow(surfaces[p].origin, lit_lanes(scene, surfaces[p], l, cos_theta));
+      }
+    }
+  }
+  TileCasters casters;
+  const bool culled = tile_casters<Method>(scene, boxes, casters);
+  double shadow_count = 0.0;
+  p = 0;
+  for (uint32_t y = tile.y0; y < tile.y1; y += Block::kRows) {
+    for (uint32_t x = tile.x0; x < tile.x1; x += Block::kCols, ++p) {
+      const RayPacket<Lane> ray = primary_rays(cam, offsets, x, y, tile.x1, tile.y1);
+      Lane packet_shadow_rays(0.f);
+      const Vec3<Lane> color =
+          shade_surface<Method>(scene, settings, ray, surfaces[p], hits[p], culled ? &casters : nullptr, packet_shadow_rays);
+      shadow_count += reduce_add(packet_shadow_rays);
+      store_block(color, cam, tile, x, y, rgb);
+    }
+  }
+  *shadow_rays += uint64_t(shadow_count);
+}
+
 template <class Method, class Lane>
 inline void render_tile(const detail::SceneView& scene, const detail::CameraFrame& cam,
                         const detail::RenderSettings& settings, const detail::TileRect& tile,
                         float* rgb, uint64_t* shadow_rays) {
-  constexpr std::size_t W = kWidth<Lane>;
   using Block = PacketBlock<Lane>;
   const BlockOffsets<Lane> offsets;
   // The spheres this tile's rays can reach (brute force: a list of the
@@ -41,8 +107,13 @@ inline void render_tile(const detail::SceneView& scene, const detail::CameraFram
       return;
     }
   }
+  if (culled && settings.shading == Shading::Lambert && settings.shadows && scene.light_count != 0 &&
+      scene.light_count <= TileCasters::kMaxLights && tile.x1 - tile.x0 <= detail::kTileSize &&
+      tile.y1 - tile.y0 <= detail::kTileSize) {
+    render_tile_casting<Method, Lane>(scene, cam, settings, tile, listed, listed_count, rgb, shadow_rays);
+    return;
+  }
   double shadow_count = 0.0;
-  alignas(64) float r[W], g[W], b[W];
   for (uint32_t y = tile.y0; y < tile.y1; y += Block::kRows) {
     for (uint32_t x = tile.x0; x < tile.x1; x += Block::kCols) {
       const RayPacket<Lane> ray = primary_rays(cam, offsets, x, y, tile.x1, tile.y1);
@@ -57,19 +128,7 @@ inline void render_tile(const detail::SceneView& scene, const detail::CameraFram
       Lane packet_shadow_rays(0.f);
       const Vec3<Lane> color = shade<Method>(scene, settings, ray, hit, packet_shadow_rays);
       shadow_count += reduce_add(packet_shadow_rays);
-      store(color.x, r), store(color.y, g), store(color.z, b);
-      // SoA lanes to interleaved RGB, a block row at a time; edge blocks clip.
-      const uint32_t cols = std::min(Block::kCols, tile.x1 - x);
-      const uint32_t rows = std::min(Block::kRows, tile.y1 - y);
-      for (uint32_t row = 0; row < rows; ++row) {
-        float* out = rgb + (std::size_t(y + row) * cam.width + x) * 3;
-        const std::size_t k0 = std::size_t(row) * Block::kCols;
-        for (uint32_t col = 0; col < cols; ++col) {
-          out[3 * col + 0] = r[k0 + col];
-          out[3 * col + 1] = g[k0 + col];
-          out[3 * col + 2] = b[k0 + col];
-        }
-      }
+      store_block(color, cam, tile, x, y, rgb);
     }
   }
   *shadow_rays += uint64_t(shadow_count);

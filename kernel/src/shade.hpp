@@ -6,6 +6,7 @@
 
 #include "accel.hpp"
 #include "render_settings.hpp"
+#include "shadow/tile_casters.hpp"
 
 namespace raypack::RAYPACK_ISA {
 
@@ -43,19 +44,51 @@ inline Lane saturate(const Lane& v) {
   return select(v < top, v, top);
 }
 
-/// Linear RGB of each lane, and the number of occlusion rays cast (in `shadow_rays`).
-template <class Method, class Lane>
-inline Vec3<Lane> shade(const detail::SceneView& s, const detail::RenderSettings& settings,
-                        const RayPacket<Lane>& ray, const HitPacket<Lane>& hit, Lane& shadow_rays) {
-  const Vec3<Lane> background = {Lane(s.background[0]), Lane(s.background[1]), Lane(s.background[2])};
-  const MaskOf<Lane> hit_mask = is_hit(hit);
-  if (!any(hit_mask)) return background;
+/// What shading needs of a packet's hits before its lights: the hit lanes,
+/// their spheres and normals and, with shadows, the occlusion rays' origins
+/// (the rest is unset when no lane hit).
+template <class Lane>
+struct Surface {
+  MaskOf<Lane> hit_mask;
+  HitSpheres<Lane> hits;
+  Vec3<Lane> n, origin;
+};
 
+template <class Method, class Lane>
+inline Surface<Lane> surface_of(const detail::SceneView& s, const detail::RenderSettings& settings,
+                                const RayPacket<Lane>& ray, const HitPacket<Lane>& hit) {
+  Surface<Lane> out;
+  out.hit_mask = is_hit(hit);
+  if (!any(out.hit_mask)) return out;
   // Surface data of the sphere each lane hit (broadcast when there is one).
-  const HitSpheres<Lane> hits = hit_spheres(s, hit, hit_mask);
-  const int32_t uniform_id = hits.uniform_id;
-  const SphereLanes<Lane>& sphere = hits.sphere;
-  const Vec3<Lane> n = Method::normal(ray, sphere, hit.t);
+  out.hits = hit_spheres(s, hit, out.hit_mask);
+  out.n = Method::normal(ray, out.hits.sphere, hit.t);
+  if (settings.shading == Shading::Lambert && settings.shadows) out.origin = occlusion_origin(out.hits.sphere, out.n);
+  return out;
+}
+
+/// The lanes whose occlusion ray towards light l is cast: hit, and the light
+/// on the side the normal faces. `cos_theta` gets N·L.
+template <class Lane>
+inline MaskOf<Lane> lit_lanes(const detail::SceneView& s, const Surface<Lane>& surface, std::size_t l, Lane& cos_theta) {
+  const Vec3<Lane> to_light = {Lane(s.light_x[l]), Lane(s.light_y[l]), Lane(s.light_z[l])};
+  cos_theta = dot(surface.n, to_light);
+  return surface.hit_mask && (cos_theta > Lane(0.f));
+}
+
+/// Linear RGB of each lane from its surface, and the number of occlusion rays
+/// cast (in `shadow_rays`). `casters`: each light's spheres that can block
+/// these rays (a brute-force tile's, shadow/tile_casters.hpp), or null for
+/// every sphere.
+template <class Method, class Lane>
+inline Vec3<Lane> shade_surface(const detail::SceneView& s, const detail::RenderSettings& settings,
+                                const RayPacket<Lane>& ray, const Surface<Lane>& surface, const HitPacket<Lane>& hit,
+                                const TileCasters* casters, Lane& shadow_rays) {
+  const Vec3<Lane> background = {Lane(s.background[0]), Lane(s.background[1]), Lane(s.background[2])};
+  const MaskOf<Lane> hit_mask = surface.hit_mask;
+  if (!any(hit_mask)) return background;
+  const int32_t uniform_id = surface.hits.uniform_id;
+  const Vec3<Lane>& n = surface.n;
 
   Vec3<Lane> rgb;
   if (settings.shading == Shading::Facing) {
@@ -68,19 +101,21 @@ inline Vec3<Lane> shade(const detail::SceneView& s, const detail::RenderSettings
         uniform_id >= 0 ? Vec3<Lane>{Lane(s.albedo_r[uniform_id]), Lane(s.albedo_g[uniform_id]), Lane(s.albedo_b[uniform_id])}
                         : Vec3<Lane>{gather(s.albedo_r, id), gather(s.albedo_g, id), gather(s.albedo_b, id)};
     Vec3<Lane> irradiance = {Lane(0.f), Lane(0.f), Lane(0.f)};
-    Vec3<Lane> origin;
-    if (settings.shadows) origin = occlusion_origin(sphere, n);
     for (std::size_t l = 0; l < s.light_count; ++l) {
-      const Vec3<Lane> to_light = {Lane(s.light_x[l]), Lane(s.light_y[l]), Lane(s.light_z[l])};
-      const Lane cos_theta = dot(n, to_light);
-      MaskOf<Lane> lit = hit_mask && (cos_theta > Lane(0.f));
+      Lane cos_theta;
+      MaskOf<Lane> lit = lit_lanes(s, surface, l, cos_theta);
       if (!any(lit)) continue;
       if (settings.shadows) {
+        const Vec3<Lane> to_light = {Lane(s.light_x[l]), Lane(s.light_y[l]), Lane(s.light_z[l])};
         const Lane inf(std::numeric_limits<float>::infinity());
-        const RayPacket<Lane> shadow = {origin, to_light, select(lit, Lane(0.f), inf), select(lit, inf, -inf)};
+        const RayPacket<Lane> shadow = {surface.origin, to_light, select(lit, Lane(0.f), inf), select(lit, inf, -inf)};
         shadow_rays = shadow_rays + select(lit, Lane(1.f), Lane(0.f));
-        const float dir[3] = {s.light_x[l], s.light_y[l], s.light_z[l]};
-        lit = lit && lanes_not(trace_occluded_along<Method>(s, shadow, dir, uniform_id));
+        if (casters != nullptr) {
+          lit = lit && lanes_not(occluded_listed<Method>(s, shadow, casters->list(l), casters->count(l), uniform_id));
+        } else {
+          const float dir[3] = {s.light_x[l], s.light_y[l], s.light_z[l]};
+          lit = lit && lanes_not(trace_occluded_along<Method>(s, shadow, dir, uniform_id));
+        }
       }
       const Lane cos_lit = select(lit, cos_theta, Lane(0.f));
       irradiance = irradiance + Vec3<Lane>{Lane(s.radiance_r[l]), Lane(s.radiance_g[l]), Lane(s.radiance_b[l])} * cos_lit;
@@ -91,6 +126,13 @@ inline Vec3<Lane> shade(const detail::SceneView& s, const detail::RenderSettings
            saturate(albedo.z * saturate(irradiance.z))};
   }
   return select(hit_mask, rgb, background);
+}
+
+/// Linear RGB of each lane, and the number of occlusion rays cast (in `shadow_rays`).
+template <class Method, class Lane>
+inline Vec3<Lane> shade(const detail::SceneView& s, const detail::RenderSettings& settings,
+                        const RayPacket<Lane>& ray, const HitPacket<Lane>& hit, Lane& shadow_rays) {
+  return shade_surface<Method>(s, settings, ray, surface_of<Method>(s, settings, ray, hit), hit, nullptr, shadow_rays);
 }
 
 }  // namespace raypack::RAYPACK_ISA

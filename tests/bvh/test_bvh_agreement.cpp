@@ -75,6 +75,35 @@ TEST_P(BvhAgreement, RenderedImagesAreIdentical) {
   }
 }
 
+/// The camera convention of raypack.hpp, in double: the unit direction
+/// through continuous pixel coordinates (px, py).
+struct CameraBasis {
+  double fwd[3], right[3], up[3], half_w, half_h;
+  uint32_t width, height;
+  explicit CameraBasis(const Camera& cam) : width(cam.width), height(cam.height) {
+    for (int k = 0; k < 3; ++k) fwd[k] = double(cam.look_at[k]) - cam.pos[k];
+    const double fl = std::sqrt(fwd[0] * fwd[0] + fwd[1] * fwd[1] + fwd[2] * fwd[2]);
+    for (double& v : fwd) v /= fl;
+    const double world_up[3] = {0, 1, 0};
+    right[0] = fwd[1] * world_up[2] - fwd[2] * world_up[1];
+    right[1] = fwd[2] * world_up[0] - fwd[0] * world_up[2];
+    right[2] = fwd[0] * world_up[1] - fwd[1] * world_up[0];
+    const double rl = std::sqrt(right[0] * right[0] + right[1] * right[1] + right[2] * right[2]);
+    for (double& v : right) v /= rl;
+    up[0] = right[1] * fwd[2] - right[2] * fwd[1];
+    up[1] = right[2] * fwd[0] - right[0] * fwd[2];
+    up[2] = right[0] * fwd[1] - right[1] * fwd[0];
+    half_h = std::tan(double(cam.vfov_deg) * 3.14159265358979323846 / 360.0);
+    half_w = half_h * width / height;
+  }
+  void direction(double px, double py, double (&d)[3]) const {
+    const double a = -half_w + 2.0 * half_w * px / width, b = half_h - 2.0 * half_h * py / height;
+    for (int k = 0; k < 3; ++k) d[k] = fwd[k] + right[k] * a + up[k] * b;
+    const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    for (double& v : d) v /= len;
+  }
+};
+
 // Renders cull spheres per 16x16 tile with the tile's pyramid: brute force
 // (kernel/src/tile_cull.hpp, up to 1,024 spheres) and the BVH (its tile
 // scenes, bvh/tile_scene.hpp). A sphere only the edge rays of a tile graze
@@ -94,24 +123,8 @@ TEST_P(BvhAgreement, TileCullingKeepsSpheresAtTileEdges) {
   cam.look_at[0] = 1.f, cam.look_at[1] = 0.4f, cam.look_at[2] = -3.f;
   cam.vfov_deg = 110.f;
   cam.width = 160, cam.height = 112;
-  // The camera convention of raypack.hpp, in double: the direction through
-  // continuous pixel coordinates (px, py).
-  double fwd[3], right[3], up[3];
-  for (int k = 0; k < 3; ++k) fwd[k] = double(cam.look_at[k]) - cam.pos[k];
-  const double fl = std::sqrt(fwd[0] * fwd[0] + fwd[1] * fwd[1] + fwd[2] * fwd[2]);
-  for (double& v : fwd) v /= fl;
-  const double world_up[3] = {0, 1, 0};
-  right[0] = fwd[1] * world_up[2] - fwd[2] * world_up[1];
-  right[1] = fwd[2] * world_up[0] - fwd[0] * world_up[2];
-  right[2] = fwd[0] * world_up[1] - fwd[1] * world_up[0];
-  const double rl = std::sqrt(right[0] * right[0] + right[1] * right[1] + right[2] * right[2]);
-  for (double& v : right) v /= rl;
-  up[0] = right[1] * fwd[2] - right[2] * fwd[1];
-  up[1] = right[2] * fwd[0] - right[0] * fwd[2];
-  up[2] = right[0] * fwd[1] - right[1] * fwd[0];
-  const double half_h = std::tan(double(cam.vfov_deg) * 3.14159265358979323846 / 360.0);
-  const double half_w = half_h * cam.width / cam.height;
-  const double pixel = 2.0 * half_h / cam.height;  // angular size of a pixel at the centre, about
+  const CameraBasis basis(cam);
+  const double pixel = 2.0 * basis.half_h / cam.height;  // angular size of a pixel at the centre, about
   tools::SceneDesc desc;
   desc.name = "tile edges";
   uint64_t state = 12345;
@@ -124,19 +137,17 @@ TEST_P(BvhAgreement, TileCullingKeepsSpheresAtTileEdges) {
     double px = uniform(0, cam.width), py = uniform(0, cam.height);
     if (i % 2 == 0) px = 16.0 * std::floor(uniform(0, cam.width / 16.0 + 1)) + uniform(-2, 2);
     else py = 16.0 * std::floor(uniform(0, cam.height / 16.0 + 1)) + uniform(-2, 2);
-    const double a = -half_w + 2.0 * half_w * px / cam.width, b = half_h - 2.0 * half_h * py / cam.height;
     double d[3];
-    for (int k = 0; k < 3; ++k) d[k] = fwd[k] + right[k] * a + up[k] * b;
-    const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    basis.direction(px, py, d);
     const double dist = uniform(1.0, 30.0);
     Sphere sp;
-    for (int k = 0; k < 3; ++k) sp.center[k] = float(cam.pos[k] + d[k] / len * dist);
+    for (int k = 0; k < 3; ++k) sp.center[k] = float(cam.pos[k] + d[k] * dist);
     sp.radius = float(dist * pixel * uniform(0.1, 0.75));
     desc.spheres.push_back(sp);
   }
   for (int i = 0; i < 20; ++i) {  // behind the camera
     Sphere sp;
-    for (int k = 0; k < 3; ++k) sp.center[k] = float(cam.pos[k] - fwd[k] * uniform(0.5, 5.0) + uniform(-1, 1));
+    for (int k = 0; k < 3; ++k) sp.center[k] = float(cam.pos[k] - basis.fwd[k] * uniform(0.5, 5.0) + uniform(-1, 1));
     sp.radius = float(uniform(0.05, 0.4));
     desc.spheres.push_back(sp);
   }
@@ -151,7 +162,7 @@ TEST_P(BvhAgreement, TileCullingKeepsSpheresAtTileEdges) {
   tools::SceneDesc more = desc;
   for (int i = 0; i < 400; ++i) {
     Sphere sp;
-    for (int k = 0; k < 3; ++k) sp.center[k] = float(cam.pos[k] - fwd[k] * 5000.0 + uniform(-50, 50));
+    for (int k = 0; k < 3; ++k) sp.center[k] = float(cam.pos[k] - basis.fwd[k] * 5000.0 + uniform(-50, 50));
     sp.center[1] = float(-5000.0 + uniform(-50, 50));
     sp.radius = 1.f;
     more.spheres.push_back(sp);
@@ -178,6 +189,98 @@ TEST_P(BvhAgreement, TileCullingKeepsSpheresAtTileEdges) {
       EXPECT_EQ(differing_floats(bvh, every), 0u) << method_name(m) << ": BVH tile scenes against every sphere";
       EXPECT_EQ(differing_floats(bvh_more, every), 0u) << method_name(m) << ": BVH tile scenes (more spheres) against every sphere";
     }
+  }
+}
+
+// The shadow casters of a brute-force tile (kernel/src/shadow/tile_casters.hpp):
+// its occlusion rays towards the light test only the spheres the beam of the
+// tile's lit points can reach. Each tile here sees one receiver, a sphere so
+// small that one pixel's ray (anywhere in the tile, so in any of its
+// packets; in every fourth tile its last pixel) hits it, so the tile's beam is about that one ray; a caster lies
+// beside that ray, across the light, the ray 1e-5 of its radius inside it.
+// The culled image must be the bits of brute force over every sphere (the
+// same scene plus 1,100 spheres out of sight, which no tile culls) and of the
+// BVH; and most receivers must be in shadow, or the scene tests nothing.
+// Leaving the last packet of a tile out of its beam, or shrinking the beam by
+// 1e-3, fails it.
+TEST_P(BvhAgreement, TileShadowCastersKeepGrazingBlockers) {
+  RAYPACK_SKIP_IF_UNSUPPORTED(GetParam());
+  Camera cam;
+  cam.pos[0] = 0.2f, cam.pos[1] = 3.f, cam.pos[2] = 6.f;
+  cam.look_at[0] = 0.f, cam.look_at[1] = 0.f, cam.look_at[2] = 0.f;
+  cam.vfov_deg = 60.f;
+  cam.width = 160, cam.height = 112;
+  const CameraBasis basis(cam);
+  const double pixel = 2.0 * basis.half_h / cam.height;  // angular size of a pixel, about
+  // Towards the light: up and to the side, so the receivers' faces the
+  // camera sees are lit; across z, so a caster beside the ray along ±z has
+  // the face of its box (the beam's test) 1e-5 of r from the ray, as its surface.
+  double to_light[3] = {0.35, 0.94, 0.0};
+  const double ll = std::sqrt(to_light[0] * to_light[0] + to_light[1] * to_light[1]);
+  for (double& v : to_light) v /= ll;
+  DistantLight light;
+  for (int k = 0; k < 3; ++k) light.direction[k] = float(-to_light[k]);
+  tools::SceneDesc desc;
+  desc.name = "grazing casters";
+  uint64_t state = 777;
+  auto uniform = [&](double lo, double hi) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * double(state >> 11) * 0x1p-53;
+  };
+  std::vector<std::size_t> receivers;  // their pixels
+  for (uint32_t ty = 0; ty < cam.height / 16; ++ty) {
+    for (uint32_t tx = 0; tx < cam.width / 16; ++tx) {
+      // Every fourth tile's receiver in its last pixel, so in its last packet on every ISA.
+      const bool last = (tx + ty) % 4 == 0;
+      const uint32_t px = tx * 16 + (last ? 15 : uint32_t(uniform(0, 16)) % 16);
+      const uint32_t py = ty * 16 + (last ? 15 : uint32_t(uniform(0, 16)) % 16);
+      double d[3];
+      basis.direction(px + 0.5, py + 0.5, d);
+      const double dist = uniform(4.0, 8.0), rr = 0.1 * pixel * dist;
+      Sphere receiver;
+      for (int k = 0; k < 3; ++k) receiver.center[k] = float(cam.pos[k] + d[k] * dist);
+      receiver.radius = float(rr);
+      // The lit point the pixel's ray meets; the caster beside its shadow ray, along ±z.
+      double p[3];
+      for (int k = 0; k < 3; ++k) p[k] = cam.pos[k] + d[k] * (dist - rr);
+      const double s = uniform(0.3, 1.0), r = uniform(0.01, 0.03), side = uniform(0, 1) < 0.5 ? -1.0 : 1.0;
+      Sphere caster;
+      for (int k = 0; k < 3; ++k) caster.center[k] = float(p[k] + s * to_light[k]);
+      caster.center[2] = float(p[2] + side * r * (1.0 - 1e-5));
+      caster.radius = float(r);
+      desc.spheres.push_back(receiver);
+      desc.spheres.push_back(caster);
+      receivers.push_back(std::size_t(py) * cam.width + px);
+    }
+  }
+  desc.lights.push_back(light);
+  ASSERT_LE(desc.spheres.size(), 1024u);  // kTileCullMax: brute force lists every tile's spheres
+  const Scene scene = scene_of(desc);
+  tools::SceneDesc more = desc;
+  for (int i = 0; i < 1100; ++i) {  // far below, out of every ray's way
+    Sphere sp;
+    sp.center[0] = float(uniform(-50, 50)), sp.center[1] = float(-5000.0 + uniform(-50, 50)), sp.center[2] = float(uniform(-50, 50));
+    sp.radius = 1.f;
+    more.spheres.push_back(sp);
+  }
+  const Scene unculled = scene_of(more);
+  for (Method m : kMethods) {
+    RenderOptions o;
+    o.isa = GetParam();
+    o.method = m;
+    o.threads = 1;
+    o.accel = Accel::Brute;
+    const std::vector<float> every = render_image(unculled, cam, o);
+    const std::vector<float> brute = render_image(scene, cam, o);
+    o.accel = Accel::Bvh;
+    const std::vector<float> bvh = render_image(scene, cam, o);
+    ASSERT_EQ(every.size(), brute.size());
+    ASSERT_EQ(every.size(), bvh.size());
+    EXPECT_EQ(differing_floats(brute, every), 0u) << method_name(m) << ": tile casters against every sphere";
+    EXPECT_EQ(differing_floats(bvh, every), 0u) << method_name(m) << ": BVH against every sphere";
+    std::size_t shadowed = 0;
+    for (std::size_t i : receivers) shadowed += every[3 * i] == 0.f && every[3 * i + 1] == 0.f && every[3 * i + 2] == 0.f;
+    EXPECT_GT(shadowed, receivers.size() / 2) << method_name(m) << ": of " << receivers.size() << " receivers in shadow";
   }
 }
 

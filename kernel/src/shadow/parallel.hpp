@@ -17,21 +17,18 @@
 
 namespace raypack::RAYPACK_ISA {
 
-/// The beam of packet `r`, every ray along `dir`, over its live lanes. The
-/// widening is the BVH's (box_frame in bvh/traverse.hpp): the method's margin
-/// times a bound on the distance from any live origin to any point of the
-/// spheres' box, as t along each axis.
-template <class Method, class Lane>
-inline Beam parallel_beam(const detail::SceneView& s, const RayPacket<Lane>& r, const float (&dir)[3],
-                          const MaskOf<Lane>& live) {
-  const Lane inf(std::numeric_limits<float>::infinity());
+/// The beam of rays along `dir` from anywhere in the box [olo, ohi], from
+/// t = tmin on. The widening is the BVH's (box_frame in bvh/traverse.hpp):
+/// the method's margin times a bound on the distance from any origin in the
+/// box to any point of the spheres' box, as t along each axis.
+template <class Method>
+inline Beam parallel_beam_of_box(const detail::SceneView& s, const float (&olo)[3], const float (&ohi)[3],
+                                 const float (&dir)[3], float tmin) {
   Beam b;
-  const Lane* o[3] = {&r.org.x, &r.org.y, &r.org.z};
   float distance = 0.f;
   b.coherent = true;
   for (int k = 0; k < 3; ++k) {
-    b.olo[k] = reduce_min(select(live, *o[k], inf));
-    b.ohi[k] = reduce_max(select(live, *o[k], -inf));
+    b.olo[k] = olo[k], b.ohi[k] = ohi[k];
     // box_frame's reciprocal: a zero component becomes ±1e12.
     const float mag = std::max(std::fabs(dir[k]), 1e-12f);
     b.ilo[k] = b.ihi[k] = dir[k] < 0.f ? -(1.f / mag) : 1.f / mag;
@@ -44,8 +41,22 @@ inline Beam parallel_beam(const detail::SceneView& s, const RayPacket<Lane>& r, 
   // Rounded up a little: the sum and product round, the bound must not shrink.
   const float delta = distance * BvhMargin<Method>::kRelative * 1.001f;
   for (int k = 0; k < 3; ++k) b.widen[k] = delta * std::fabs(b.ilo[k]);
-  b.tmin = reduce_min(select(live, r.tmin, inf));
+  b.tmin = tmin;
   return b;
+}
+
+/// The beam of packet `r`, every ray along `dir`, over its live lanes.
+template <class Method, class Lane>
+inline Beam parallel_beam(const detail::SceneView& s, const RayPacket<Lane>& r, const float (&dir)[3],
+                          const MaskOf<Lane>& live) {
+  const Lane inf(std::numeric_limits<float>::infinity());
+  const Lane* o[3] = {&r.org.x, &r.org.y, &r.org.z};
+  float olo[3], ohi[3];
+  for (int k = 0; k < 3; ++k) {
+    olo[k] = reduce_min(select(live, *o[k], inf));
+    ohi[k] = reduce_max(select(live, *o[k], -inf));
+  }
+  return parallel_beam_of_box<Method>(s, olo, ohi, dir, reduce_min(select(live, r.tmin, inf)));
 }
 
 /// Scenes with fewer spheres keep occluded_any.

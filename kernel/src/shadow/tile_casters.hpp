@@ -1,0 +1,141 @@
+// The spheres that can shadow a tile, per light: a brute-force tile's
+// occlusion rays towards one distant light are parallel and start at the
+// origins the tile's shading computed, so together they are one beam (the box
+// of those origins swept along the light). The scene's spheres are culled
+// with that beam once a tile (the interval test of bvh/interval.hpp, as
+// shadow/parallel.hpp does per packet), and the tile's shadow packets test
+// only the spheres left. The beam holds every ray it stands for and the test
+// is conservative, so the answers are brute force's.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "parallel.hpp"
+
+namespace raypack::RAYPACK_ISA {
+
+/// Per light, the scene indices (ascending) of the spheres that may block a
+/// tile's occlusion rays towards it.
+struct TileCasters {
+  static constexpr std::size_t kMaxLights = 4;
+  /// Entries for all lights together; a tile that needs more traces every
+  /// sphere (render_tile then passes no casters).
+  static constexpr std::size_t kMax = 512;
+  uint32_t begin[kMaxLights + 1];  ///< light l's list is index[begin[l], begin[l + 1])
+  uint32_t index[kMax];
+  const uint32_t* list(std::size_t l) const { return index + begin[l]; }
+  uint32_t count(std::size_t l) const { return begin[l + 1] - begin[l]; }
+};
+
+/// The bounds of a tile's occlusion-ray origins towards one light, grown a
+/// packet at a time over its lit lanes and reduced once. A NaN origin is not
+/// bounded (min and max would drop it, and later the bounds before it): it
+/// marks the box, and the tile then tests every sphere.
+template <class Lane>
+struct OriginBox {
+  Vec3<Lane> lo, hi;
+  MaskOf<Lane> nan = no_lanes<Lane>();
+  OriginBox() {
+    const Lane inf(std::numeric_limits<float>::infinity());
+    lo = {inf, inf, inf}, hi = {-inf, -inf, -inf};
+  }
+  void grow(const Vec3<Lane>& o, const MaskOf<Lane>& lanes) {
+    using xsimd::max;
+    using xsimd::min;
+    const MaskOf<Lane> number = (o.x == o.x) && (o.y == o.y) && (o.z == o.z);
+    nan = nan || (lanes && lanes_not(number));
+    const MaskOf<Lane> in = lanes && number;
+    const Lane inf(std::numeric_limits<float>::infinity());
+    lo = {min(lo.x, select(in, o.x, inf)), min(lo.y, select(in, o.y, inf)), min(lo.z, select(in, o.z, inf))};
+    hi = {max(hi.x, select(in, o.x, -inf)), max(hi.y, select(in, o.y, -inf)), max(hi.z, select(in, o.z, -inf))};
+  }
+};
+
+/// beam_spheres for one sphere in plain float, for the scalar path (whose
+/// beam_spheres keeps every sphere: a one-ray beam costs as much as the
+/// test it would save, a tile's beam does not). The same box (c ± r moved out
+/// by 2^-22 of its magnitude, without a fused operation) and the same slab
+/// products; a NaN keeps the sphere.
+inline bool beam_reaches_sphere(const Beam& b, const float (&centre)[3], float radius, float tlimit) {
+  float tnear = b.tmin, tfar = tlimit;
+  for (int k = 0; k < 3; ++k) {
+    const float lo = centre[k] - radius, hi = centre[k] + radius;
+    const float wlo = lo - std::fabs(lo) * 0x1p-22f, whi = hi + std::fabs(hi) * 0x1p-22f;
+    const bool up = (b.entry_row[k] & 1u) == 0u;
+    const float entry = (up ? wlo : whi) - b.entry_org[k];
+    const float exit = (up ? whi : wlo) - b.exit_org[k];
+    tnear = std::max(tnear, std::min(entry * b.ilo[k], entry * b.ihi[k]) - b.widen[k]);
+    tfar = std::min(tfar, std::max(exit * b.ilo[k], exit * b.ihi[k]) + b.widen[k]);
+  }
+  return !(tnear > tfar);
+}
+
+/// Fills `out` from the tile's origin box of each light (boxes[l]; an empty
+/// box, no lit lane, gives an empty list). False, and `out` unusable, when
+/// the lists would not fit or the bounds are not finite enough to cull with.
+template <class Method, class Lane>
+inline bool tile_casters(const detail::SceneView& s, const OriginBox<Lane>* boxes, TileCasters& out) {
+  if (s.light_count > TileCasters::kMaxLights || s.box_lo == nullptr) return false;
+  const float inf = std::numeric_limits<float>::infinity();
+  uint32_t n = 0;
+  for (std::size_t l = 0; l < s.light_count; ++l) {
+    out.begin[l] = n;
+    const OriginBox<Lane>& box = boxes[l];
+    if (any(box.nan)) return false;
+    const float olo[3] = {reduce_min(box.lo.x), reduce_min(box.lo.y), reduce_min(box.lo.z)};
+    const float ohi[3] = {reduce_max(box.hi.x), reduce_max(box.hi.y), reduce_max(box.hi.z)};
+    if (!(olo[0] <= ohi[0])) continue;  // no lit lane: no occlusion ray towards this light
+    // Far from the origin the products could overflow; such tiles test every sphere.
+    for (int k = 0; k < 3; ++k)
+      if (!(std::fabs(olo[k]) < 1e18f && std::fabs(ohi[k]) < 1e18f && std::fabs(s.box_lo[k]) < 1e18f &&
+            std::fabs(s.box_hi[k]) < 1e18f))
+        return false;
+    const float dir[3] = {s.light_x[l], s.light_y[l], s.light_z[l]};
+    const Beam beam = parallel_beam_of_box<Method>(s, olo, ohi, dir, 0.f);
+    if constexpr (kWidth<Lane> == 1) {
+      for (uint32_t i = 0; i < s.sphere_count; ++i) {
+        const float centre[3] = {s.cx[i], s.cy[i], s.cz[i]};
+        if (!beam_reaches_sphere(beam, centre, s.radius[i], inf)) continue;
+        if (n == TileCasters::kMax) return false;
+        out.index[n++] = i;
+      }
+    } else {
+      constexpr uint32_t kRun = uint32_t(detail::kBvhMaxLeaf);
+      for (uint32_t first = 0; first < s.sphere_count; first += kRun) {
+        const uint32_t count = uint32_t(std::min<std::size_t>(kRun, s.sphere_count - first));
+        for (uint32_t bits = beam_spheres<Lane>(beam, s.cx, s.cy, s.cz, s.radius, first, count, inf); bits != 0;
+             bits &= bits - 1) {
+          if (n == TileCasters::kMax) return false;
+          out.index[n++] = first + uint32_t(__builtin_ctz(bits));
+        }
+      }
+    }
+  }
+  out.begin[s.light_count] = n;
+  return true;
+}
+
+/// occluded_any over the spheres list[0, count) only (a tile's casters), same
+/// contract: the list holds every sphere that can block these rays.
+template <class Method, class Lane>
+inline MaskOf<Lane> occluded_listed(const detail::SceneView& s, const RayPacket<Lane>& r, const uint32_t* list,
+                                    uint32_t count, int32_t skip) {
+  const MaskOf<Lane> inactive = lanes_not(active(r));
+  MaskOf<Lane> blocked = no_lanes<Lane>();
+  for (uint32_t k = 0; k < count; ++k) {
+    const uint32_t i = list[k];
+    if (int32_t(i) == skip) continue;
+    Lane t = r.tmax;
+    const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), r.tmax, t);
+    if (any(m)) {
+      blocked = blocked || m;
+      if (all(blocked || inactive)) break;
+    }
+  }
+  return blocked;
+}
+
+}  // namespace raypack::RAYPACK_ISA
