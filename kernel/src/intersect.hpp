@@ -92,13 +92,16 @@ RAYPACK_HOT_INLINE void intersect_nearest_shared_origin(const detail::SceneView&
 }
 
 /// Lanes for which some sphere lies in [tmin, tmax); stops once every active
-/// lane is blocked. Sphere `skip` (-1: none) is not tested: the shading code
-/// passes the sphere a shadow packet leaves (see trace_occluded).
-template <class Method, class Lane>
-inline MaskOf<Lane> occluded_any(const detail::SceneView& s, const RayPacket<Lane>& r, int32_t skip = -1) {
+/// lane is blocked. Tests spheres index(0), ..., index(count - 1). Sphere
+/// `skip` (-1: none) is not tested: the shading code passes the sphere a
+/// shadow packet leaves (see trace_occluded).
+template <class Method, class Lane, class Index>
+inline MaskOf<Lane> occluded_any(const detail::SceneView& s, const RayPacket<Lane>& r, Index index, std::size_t count,
+                                 int32_t skip) {
   const MaskOf<Lane> inactive = lanes_not(active(r));
   MaskOf<Lane> blocked = no_lanes<Lane>();
-  for (std::size_t i = 0; i < s.sphere_count; ++i) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t i = index(k);
     if (int32_t(i) == skip) continue;
     Lane t = r.tmax;
     const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), r.tmax, t);
@@ -108,6 +111,12 @@ inline MaskOf<Lane> occluded_any(const detail::SceneView& s, const RayPacket<Lan
     }
   }
   return blocked;
+}
+
+/// Every sphere of the scene, in index order.
+template <class Method, class Lane>
+inline MaskOf<Lane> occluded_any(const detail::SceneView& s, const RayPacket<Lane>& r, int32_t skip = -1) {
+  return occluded_any<Method>(s, r, [](std::size_t k) { return k; }, s.sphere_count, skip);
 }
 
 }  // namespace raypack::RAYPACK_ISA

@@ -104,6 +104,24 @@ struct CameraBasis {
   }
 };
 
+/// What the tile tests compare: brute force over every sphere (`unculled`,
+/// over 1,024 spheres, so no tile lists), culled brute force and the BVH's
+/// tile scenes (`scene`), rendered with `o` (its accel is set here).
+struct CullImages {
+  std::vector<float> every, brute, bvh;
+};
+CullImages cull_images(const Scene& scene, const Scene& unculled, const Camera& cam, RenderOptions o) {
+  CullImages out;
+  o.accel = Accel::Brute;
+  out.every = render_image(unculled, cam, o);
+  out.brute = render_image(scene, cam, o);
+  o.accel = Accel::Bvh;
+  out.bvh = render_image(scene, cam, o);
+  EXPECT_EQ(out.every.size(), out.brute.size());
+  EXPECT_EQ(out.every.size(), out.bvh.size());
+  return out;
+}
+
 // Renders cull spheres per 16x16 tile with the tile's pyramid: brute force
 // (kernel/src/tile_cull.hpp, up to 1,024 spheres) and the BVH (its tile
 // scenes, bvh/tile_scene.hpp). A sphere only the edge rays of a tile graze
@@ -176,17 +194,13 @@ TEST_P(BvhAgreement, TileCullingKeepsSpheresAtTileEdges) {
       o.method = m;
       o.shading = shading;
       o.threads = 1;
-      o.accel = Accel::Brute;
-      const std::vector<float> every = render_image(unculled, cam, o);
-      const std::vector<float> brute = render_image(scene, cam, o);
+      const CullImages images = cull_images(scene, unculled, cam, o);
       o.accel = Accel::Bvh;
-      const std::vector<float> bvh = render_image(scene, cam, o);
       const std::vector<float> bvh_more = render_image(unculled, cam, o);
-      ASSERT_EQ(every.size(), brute.size());
-      ASSERT_EQ(every.size(), bvh.size());
+      const std::vector<float>& every = images.every;
       ASSERT_EQ(every.size(), bvh_more.size());
-      EXPECT_EQ(differing_floats(brute, every), 0u) << method_name(m) << ": culled brute force against every sphere";
-      EXPECT_EQ(differing_floats(bvh, every), 0u) << method_name(m) << ": BVH tile scenes against every sphere";
+      EXPECT_EQ(differing_floats(images.brute, every), 0u) << method_name(m) << ": culled brute force against every sphere";
+      EXPECT_EQ(differing_floats(images.bvh, every), 0u) << method_name(m) << ": BVH tile scenes against every sphere";
       EXPECT_EQ(differing_floats(bvh_more, every), 0u) << method_name(m) << ": BVH tile scenes (more spheres) against every sphere";
     }
   }
@@ -269,15 +283,10 @@ TEST_P(BvhAgreement, TileShadowCastersKeepGrazingBlockers) {
     o.isa = GetParam();
     o.method = m;
     o.threads = 1;
-    o.accel = Accel::Brute;
-    const std::vector<float> every = render_image(unculled, cam, o);
-    const std::vector<float> brute = render_image(scene, cam, o);
-    o.accel = Accel::Bvh;
-    const std::vector<float> bvh = render_image(scene, cam, o);
-    ASSERT_EQ(every.size(), brute.size());
-    ASSERT_EQ(every.size(), bvh.size());
-    EXPECT_EQ(differing_floats(brute, every), 0u) << method_name(m) << ": tile casters against every sphere";
-    EXPECT_EQ(differing_floats(bvh, every), 0u) << method_name(m) << ": BVH against every sphere";
+    const CullImages images = cull_images(scene, unculled, cam, o);
+    const std::vector<float>& every = images.every;
+    EXPECT_EQ(differing_floats(images.brute, every), 0u) << method_name(m) << ": tile casters against every sphere";
+    EXPECT_EQ(differing_floats(images.bvh, every), 0u) << method_name(m) << ": BVH against every sphere";
     std::size_t shadowed = 0;
     for (std::size_t i : receivers) shadowed += every[3 * i] == 0.f && every[3 * i + 1] == 0.f && every[3 * i + 2] == 0.f;
     EXPECT_GT(shadowed, receivers.size() / 2) << method_name(m) << ": of " << receivers.size() << " receivers in shadow";
@@ -340,11 +349,10 @@ TEST_P(BvhAgreement, TileCullingAtExtremeCameras) {
       o.isa = GetParam();
       o.method = m;
       o.threads = 2;
-      o.accel = Accel::Brute;
-      const std::vector<float> every = render_image(unculled, cam, o);
-      const std::vector<float> brute = render_image(scene, cam, o);
-      o.accel = Accel::Bvh;
-      const std::vector<float> bvh = render_image(scene, cam, o);
+      const CullImages images = cull_images(scene, unculled, cam, o);
+      const std::vector<float>& every = images.every;
+      const std::vector<float>& brute = images.brute;
+      const std::vector<float>& bvh = images.bvh;
       std::size_t hits = 0;
       for (std::size_t i = 0; i < every.size(); ++i) hits += every[i] != desc.background[i % 3];
       EXPECT_GT(hits, 0u) << "vfov " << c.vfov << ": the spheres should be seen";

@@ -123,19 +123,7 @@ inline bool tile_casters(const detail::SceneView& s, const OriginBox<Lane>* boxe
 template <class Method, class Lane>
 inline MaskOf<Lane> occluded_listed(const detail::SceneView& s, const RayPacket<Lane>& r, const uint32_t* list,
                                     uint32_t count, int32_t skip) {
-  const MaskOf<Lane> inactive = lanes_not(active(r));
-  MaskOf<Lane> blocked = no_lanes<Lane>();
-  for (uint32_t k = 0; k < count; ++k) {
-    const uint32_t i = list[k];
-    if (int32_t(i) == skip) continue;
-    Lane t = r.tmax;
-    const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), r.tmax, t);
-    if (any(m)) {
-      blocked = blocked || m;
-      if (all(blocked || inactive)) break;
-    }
-  }
-  return blocked;
+  return occluded_any<Method>(s, r, [list](std::size_t k) { return std::size_t(list[k]); }, count, skip);
 }
 
 }  // namespace raypack::RAYPACK_ISA
