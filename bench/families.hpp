@@ -36,7 +36,8 @@ void report_frame(benchmark::State& state, const FrameStats& frame, bool with_sh
 /// when other work shares the machine), all-core runs by wall-clock time.
 benchmark::internal::Benchmark* timing(benchmark::internal::Benchmark* b, unsigned threads);
 /// The scene-build families (raypack's and Embree's): manual time in ms.
-/// Each builds its scene once untimed before the timed builds. The first
+/// Each run of a build benchmark (each repetition) builds its scene once
+/// untimed before its timed builds. The first
 /// build in a process takes fresh memory from the kernel and varies most: a
 /// million spheres, one thread, alone in each of five fresh processes, took
 /// raypack 330 to 571 ms and Embree 512 to 611 ms. With min_time 0.1 s the

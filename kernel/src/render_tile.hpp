@@ -37,12 +37,15 @@ inline void store_block(const Vec3<Lane>& color, const detail::CameraFrame& cam,
 /// in two passes: every packet's nearest hit and surface first, then the
 /// spheres that can shadow the tile's lit points (shadow/tile_casters.hpp),
 /// then the lights, whose occlusion rays test only those spheres. The same
-/// rays and the same answers as shading each packet as it is traced.
+/// rays and the same answers as shading each packet as it is traced. Not
+/// inlined: its arrays (about 17 KB) are on the stack only while it runs.
 template <class Method, class Lane>
-inline void render_tile_casting(const detail::SceneView& scene, const detail::CameraFrame& cam,
+__attribute__((noinline)) void render_tile_casting(const detail::SceneView& scene, const detail::CameraFrame& cam,
                                 const detail::RenderSettings& settings, const detail::TileRect& tile,
                                 const uint32_t* listed, uint32_t listed_count, float* rgb, uint64_t* shadow_rays) {
   using Block = PacketBlock<Lane>;
+  static_assert(detail::kTileSize % Block::kRows == 0 && detail::kTileSize % Block::kCols == 0,
+                "a tile is a whole number of packet blocks");
   constexpr std::size_t kPackets = (detail::kTileSize / Block::kRows) * (detail::kTileSize / Block::kCols);
   const BlockOffsets<Lane> offsets;
   HitPacket<Lane> hits[kPackets];

@@ -208,22 +208,24 @@ TEST_P(BvhAgreement, TileCullingKeepsSpheresAtTileEdges) {
 
 // The shadow casters of a brute-force tile (kernel/src/shadow/tile_casters.hpp):
 // its occlusion rays towards the light test only the spheres the beam of the
-// tile's lit points can reach. Each tile here sees one receiver, a sphere so
-// small that one pixel's ray (anywhere in the tile, so in any of its
-// packets; in every fourth tile its last pixel) hits it, so the tile's beam is about that one ray; a caster lies
-// beside that ray, across the light, the ray 1e-5 of its radius inside it.
-// The culled image must be the bits of brute force over every sphere (the
-// same scene plus 1,100 spheres out of sight, which no tile culls) and of the
-// BVH; and most receivers must be in shadow, or the scene tests nothing.
-// Leaving the last packet of a tile out of its beam, or shrinking the beam by
-// 1e-3, fails it.
+// tile's lit points can reach. Each tile here (edge tiles too: the image is
+// not a whole number of tiles) sees one receiver, a sphere so small that one
+// pixel's ray (anywhere in the tile, so in any of its packets; in every
+// fourth tile its last pixel) hits it, so the tile's beam is about that one
+// ray; a caster lies beside that ray, across the light, the ray 1e-3 of its
+// radius inside it. The culled image must be the bits of brute force over
+// every sphere (the same scene plus 1,100 spheres out of sight, which no
+// tile culls) and of the BVH, with that light alone and with two more; and
+// with it alone most receivers must be in shadow, or the scene tests
+// nothing. Leaving the last packet of a tile out of its beam, or shrinking
+// the beam by 1e-3, fails it.
 TEST_P(BvhAgreement, TileShadowCastersKeepGrazingBlockers) {
   RAYPACK_SKIP_IF_UNSUPPORTED(GetParam());
   Camera cam;
   cam.pos[0] = 0.2f, cam.pos[1] = 3.f, cam.pos[2] = 6.f;
   cam.look_at[0] = 0.f, cam.look_at[1] = 0.f, cam.look_at[2] = 0.f;
   cam.vfov_deg = 60.f;
-  cam.width = 160, cam.height = 112;
+  cam.width = 170, cam.height = 120;
   const CameraBasis basis(cam);
   const double pixel = 2.0 * basis.half_h / cam.height;  // angular size of a pixel, about
   // Towards the light: up and to the side, so the receivers' faces the
@@ -242,12 +244,13 @@ TEST_P(BvhAgreement, TileShadowCastersKeepGrazingBlockers) {
     return lo + (hi - lo) * double(state >> 11) * 0x1p-53;
   };
   std::vector<std::size_t> receivers;  // their pixels
-  for (uint32_t ty = 0; ty < cam.height / 16; ++ty) {
-    for (uint32_t tx = 0; tx < cam.width / 16; ++tx) {
+  for (uint32_t ty = 0; ty * 16 < cam.height; ++ty) {
+    for (uint32_t tx = 0; tx * 16 < cam.width; ++tx) {
       // Every fourth tile's receiver in its last pixel, so in its last packet on every ISA.
+      const uint32_t w = std::min(16u, cam.width - tx * 16), h = std::min(16u, cam.height - ty * 16);
       const bool last = (tx + ty) % 4 == 0;
-      const uint32_t px = tx * 16 + (last ? 15 : uint32_t(uniform(0, 16)) % 16);
-      const uint32_t py = ty * 16 + (last ? 15 : uint32_t(uniform(0, 16)) % 16);
+      const uint32_t px = tx * 16 + (last ? w - 1 : uint32_t(uniform(0, w)) % w);
+      const uint32_t py = ty * 16 + (last ? h - 1 : uint32_t(uniform(0, h)) % h);
       double d[3];
       basis.direction(px + 0.5, py + 0.5, d);
       const double dist = uniform(4.0, 8.0), rr = 0.1 * pixel * dist;
@@ -260,36 +263,44 @@ TEST_P(BvhAgreement, TileShadowCastersKeepGrazingBlockers) {
       const double s = uniform(0.3, 1.0), r = uniform(0.01, 0.03), side = uniform(0, 1) < 0.5 ? -1.0 : 1.0;
       Sphere caster;
       for (int k = 0; k < 3; ++k) caster.center[k] = float(p[k] + s * to_light[k]);
-      caster.center[2] = float(p[2] + side * r * (1.0 - 1e-5));
+      caster.center[2] = float(p[2] + side * r * (1.0 - 1e-3));
       caster.radius = float(r);
       desc.spheres.push_back(receiver);
       desc.spheres.push_back(caster);
       receivers.push_back(std::size_t(py) * cam.width + px);
     }
   }
-  desc.lights.push_back(light);
   ASSERT_LE(desc.spheres.size(), 1024u);  // kTileCullMax: brute force lists every tile's spheres
-  const Scene scene = scene_of(desc);
-  tools::SceneDesc more = desc;
-  for (int i = 0; i < 1100; ++i) {  // far below, out of every ray's way
+  std::vector<Sphere> far;  // far below, out of every ray's way
+  for (int i = 0; i < 1100; ++i) {
     Sphere sp;
     sp.center[0] = float(uniform(-50, 50)), sp.center[1] = float(-5000.0 + uniform(-50, 50)), sp.center[2] = float(uniform(-50, 50));
     sp.radius = 1.f;
-    more.spheres.push_back(sp);
+    far.push_back(sp);
   }
-  const Scene unculled = scene_of(more);
-  for (Method m : kMethods) {
-    RenderOptions o;
-    o.isa = GetParam();
-    o.method = m;
-    o.threads = 1;
-    const CullImages images = cull_images(scene, unculled, cam, o);
-    const std::vector<float>& every = images.every;
-    EXPECT_EQ(differing_floats(images.brute, every), 0u) << method_name(m) << ": tile casters against every sphere";
-    EXPECT_EQ(differing_floats(images.bvh, every), 0u) << method_name(m) << ": BVH against every sphere";
-    std::size_t shadowed = 0;
-    for (std::size_t i : receivers) shadowed += every[3 * i] == 0.f && every[3 * i + 1] == 0.f && every[3 * i + 2] == 0.f;
-    EXPECT_GT(shadowed, receivers.size() / 2) << method_name(m) << ": of " << receivers.size() << " receivers in shadow";
+  DistantLight second, third;  // two more, each with its own list of casters
+  second.direction[0] = -0.4f, second.direction[1] = -1.f, second.direction[2] = 0.3f, second.intensity = 0.5f;
+  third.direction[0] = 0.1f, third.direction[1] = -0.6f, third.direction[2] = -1.f, third.intensity = 0.25f;
+  for (std::size_t lights : {1u, 3u}) {
+    desc.lights = {light, second, third};
+    desc.lights.resize(lights);
+    tools::SceneDesc more = desc;
+    more.spheres.insert(more.spheres.end(), far.begin(), far.end());
+    const Scene scene = scene_of(desc), unculled = scene_of(more);
+    for (Method m : kMethods) {
+      RenderOptions o;
+      o.isa = GetParam();
+      o.method = m;
+      o.threads = 1;
+      const CullImages images = cull_images(scene, unculled, cam, o);
+      const std::vector<float>& every = images.every;
+      EXPECT_EQ(differing_floats(images.brute, every), 0u) << method_name(m) << ", " << lights << " lights: tile casters against every sphere";
+      EXPECT_EQ(differing_floats(images.bvh, every), 0u) << method_name(m) << ", " << lights << " lights: BVH against every sphere";
+      if (lights != 1) continue;
+      std::size_t shadowed = 0;
+      for (std::size_t i : receivers) shadowed += every[3 * i] == 0.f && every[3 * i + 1] == 0.f && every[3 * i + 2] == 0.f;
+      EXPECT_GT(shadowed, receivers.size() / 2) << method_name(m) << ": of " << receivers.size() << " receivers in shadow";
+    }
   }
 }
 

@@ -70,6 +70,22 @@ TEST(BvhBuild, ThinLineSceneKeepsItsSah) {
   EXPECT_EQ(bvh.spheres.count, n);
 }
 
+// Two spheres whose box is infinite (a centre at the largest float: the
+// outward-rounded c + r is inf), so every split cost is NaN. No split is
+// taken whose cost is not a number: the root holds them as one leaf of two.
+TEST(BvhBuild, NoSplitWithoutAFiniteCost) {
+  const float cx[2] = {3.4028235e38f, 0.f}, cy[2] = {0.f, 0.f}, cz[2] = {0.f, 0.f}, radius[2] = {1.f, 1.f};
+  Scene scene;
+  ASSERT_TRUE(scene.add_spheres(2, cx, cy, cz, radius).ok());
+  ASSERT_TRUE(scene.commit(1).ok());
+  const detail::Bvh& bvh = *scene.data().bvh;
+  ASSERT_EQ(bvh.nodes.size(), 1u);
+  ASSERT_EQ(bvh.nodes[0].count, 1u);
+  const uint32_t ref = bvh.nodes[0].child[0];
+  ASSERT_TRUE(detail::BvhRef::is_leaf(ref));
+  EXPECT_EQ(detail::BvhRef::count(ref), 2u);
+}
+
 TEST(BvhBuild, EverySphereOnceInTheLeaves) {
   tools::SceneDesc desc;
   ASSERT_TRUE(tools::builtin_scene("random-20000", 5, &desc));

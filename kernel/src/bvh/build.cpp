@@ -193,7 +193,9 @@ Split Builder::find_split(const Range& r, std::size_t depth) const {
   } else {
     // Fixed blocks, each worker into its own bins, merged: min, max and sums
     // are exact, so the bins do not depend on which worker took which block.
-    std::vector<Bins> partial(threads_, bins);
+    std::vector<Bins> partial;
+    partial.reserve(threads_);
+    for (unsigned w = 0; w < threads_; ++w) partial.emplace_back(nb, r.centroids.lo, scale);
     for_each_block(r.size(), threads_, [&](uint32_t b0, uint32_t b1, unsigned w) {
       partial[w].add(&prims_[r.begin + b0], &prims_[r.begin] + b1);
     });

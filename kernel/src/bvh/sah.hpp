@@ -239,12 +239,15 @@ inline Split exact_split(const Prim* prims, const Range& r) {
   if (n == 2) {
     // One cut, the same whatever the axis (a + b is b + a in float): the
     // first axis on which the two centroids differ.
+    // A NaN cost (an infinite box) is no split, as in the sweep's cost < best.
     for (int k = 0; k < 3; ++k)
       if (r.centroids.lo[k] != r.centroids.hi[k]) {
         const float a0 = area.half_area(p[0].lo4(), p[0].hi4()), a1 = area.half_area(p[1].lo4(), p[1].hi4());
-        return Split{k, 1, kTraversalCost + double((a0 * 1.f + a1 * 1.f) * inv_area), 0};
+        const double cost = kTraversalCost + double((a0 * 1.f + a1 * 1.f) * inv_area);
+        if (cost < std::numeric_limits<double>::infinity()) return Split{k, 1, cost, 0};
+        break;
       }
-    return Split{0, -1, kTraversalCost + double(n)};  // both centroids equal
+    return Split{0, -1, kTraversalCost + double(n)};  // both centroids equal, or no finite cost
   }
   __m128 lo[kExactSplit], hi[kExactSplit];
   alignas(16) float c[kExactSplit][4];
