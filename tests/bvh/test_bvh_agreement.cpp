@@ -104,13 +104,32 @@ struct CameraBasis {
   }
 };
 
+/// Doubles in [lo, hi) from a 64-bit LCG: the tile tests' scenes, the same on every machine.
+struct Uniform {
+  uint64_t state;
+  double operator()(double lo, double hi) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * double(state >> 11) * 0x1p-53;
+  }
+};
+
 /// What the tile tests compare: brute force over every sphere (`unculled`,
 /// over 1,024 spheres, so no tile lists), culled brute force and the BVH's
-/// tile scenes (`scene`), rendered with `o` (its accel is set here).
+/// tile scenes (`scene`), on one ISA with one method, shading and thread count.
 struct CullImages {
   std::vector<float> every, brute, bvh;
 };
-CullImages cull_images(const Scene& scene, const Scene& unculled, const Camera& cam, RenderOptions o) {
+RenderOptions cull_options(Isa isa, Method m, unsigned threads, Shading shading) {
+  RenderOptions o;
+  o.isa = isa;
+  o.method = m;
+  o.shading = shading;
+  o.threads = threads;
+  return o;
+}
+CullImages cull_images(const Scene& scene, const Scene& unculled, const Camera& cam, Isa isa, Method m,
+                       unsigned threads, Shading shading = Shading::Lambert) {
+  RenderOptions o = cull_options(isa, m, threads, shading);
   CullImages out;
   o.accel = Accel::Brute;
   out.every = render_image(unculled, cam, o);
@@ -145,11 +164,7 @@ TEST_P(BvhAgreement, TileCullingKeepsSpheresAtTileEdges) {
   const double pixel = 2.0 * basis.half_h / cam.height;  // angular size of a pixel at the centre, about
   tools::SceneDesc desc;
   desc.name = "tile edges";
-  uint64_t state = 12345;
-  auto uniform = [&](double lo, double hi) {
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    return lo + (hi - lo) * double(state >> 11) * 0x1p-53;
-  };
+  Uniform uniform{12345};
   for (int i = 0; i < 700; ++i) {
     // A point near a tile boundary: a boundary column or row (multiples of 16), jittered by up to 2 px.
     double px = uniform(0, cam.width), py = uniform(0, cam.height);
@@ -189,12 +204,8 @@ TEST_P(BvhAgreement, TileCullingKeepsSpheresAtTileEdges) {
   const Scene unculled = scene_of(more);
   for (Shading shading : {Shading::Facing, Shading::Lambert}) {
     for (Method m : kMethods) {
-      RenderOptions o;
-      o.isa = GetParam();
-      o.method = m;
-      o.shading = shading;
-      o.threads = 1;
-      const CullImages images = cull_images(scene, unculled, cam, o);
+      const CullImages images = cull_images(scene, unculled, cam, GetParam(), m, 1, shading);
+      RenderOptions o = cull_options(GetParam(), m, 1, shading);
       o.accel = Accel::Bvh;
       const std::vector<float> bvh_more = render_image(unculled, cam, o);
       const std::vector<float>& every = images.every;
@@ -238,11 +249,7 @@ TEST_P(BvhAgreement, TileShadowCastersKeepGrazingBlockers) {
   for (int k = 0; k < 3; ++k) light.direction[k] = float(-to_light[k]);
   tools::SceneDesc desc;
   desc.name = "grazing casters";
-  uint64_t state = 777;
-  auto uniform = [&](double lo, double hi) {
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    return lo + (hi - lo) * double(state >> 11) * 0x1p-53;
-  };
+  Uniform uniform{777};
   std::vector<std::size_t> receivers;  // their pixels
   for (uint32_t ty = 0; ty * 16 < cam.height; ++ty) {
     for (uint32_t tx = 0; tx * 16 < cam.width; ++tx) {
@@ -288,11 +295,7 @@ TEST_P(BvhAgreement, TileShadowCastersKeepGrazingBlockers) {
     more.spheres.insert(more.spheres.end(), far.begin(), far.end());
     const Scene scene = scene_of(desc), unculled = scene_of(more);
     for (Method m : kMethods) {
-      RenderOptions o;
-      o.isa = GetParam();
-      o.method = m;
-      o.threads = 1;
-      const CullImages images = cull_images(scene, unculled, cam, o);
+      const CullImages images = cull_images(scene, unculled, cam, GetParam(), m, 1);
       const std::vector<float>& every = images.every;
       EXPECT_EQ(differing_floats(images.brute, every), 0u) << method_name(m) << ", " << lights << " lights: tile casters against every sphere";
       EXPECT_EQ(differing_floats(images.bvh, every), 0u) << method_name(m) << ", " << lights << " lights: BVH against every sphere";
@@ -327,11 +330,7 @@ TEST_P(BvhAgreement, TileCullingAtExtremeCameras) {
     cam.width = c.width, cam.height = c.height;
     tools::SceneDesc desc;
     desc.name = "extreme camera";
-    uint64_t state = 99;
-    auto uniform = [&](double lo, double hi) {
-      state = state * 6364136223846793005ull + 1442695040888963407ull;
-      return lo + (hi - lo) * double(state >> 11) * 0x1p-53;
-    };
+    Uniform uniform{99};
     Sphere ahead;
     for (int k = 0; k < 3; ++k) ahead.center[k] = float(fwd[k] * 10.0);
     ahead.radius = float(std::max(10.0 * c.spread * 0.3, 1e-4));  // over the float rays' rounding
@@ -356,11 +355,7 @@ TEST_P(BvhAgreement, TileCullingAtExtremeCameras) {
     }
     const Scene scene = scene_of(desc), unculled = scene_of(more);
     for (Method m : {Method::Stable, Method::Precise}) {
-      RenderOptions o;
-      o.isa = GetParam();
-      o.method = m;
-      o.threads = 2;
-      const CullImages images = cull_images(scene, unculled, cam, o);
+      const CullImages images = cull_images(scene, unculled, cam, GetParam(), m, 2);
       const std::vector<float>& every = images.every;
       const std::vector<float>& brute = images.brute;
       const std::vector<float>& bvh = images.bvh;
