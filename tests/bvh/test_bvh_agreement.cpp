@@ -241,7 +241,7 @@ TEST_P(BvhAgreement, TileShadowCastersKeepGrazingBlockers) {
   const double pixel = 2.0 * basis.half_h / cam.height;  // angular size of a pixel, about
   // Towards the light: up and to the side, so the receivers' faces the
   // camera sees are lit; across z, so a caster beside the ray along ±z has
-  // the face of its box (the beam's test) 1e-5 of r from the ray, as its surface.
+  // the face of its box (the beam's test) 1e-3 of r from the ray, as its surface.
   double to_light[3] = {0.35, 0.94, 0.0};
   const double ll = std::sqrt(to_light[0] * to_light[0] + to_light[1] * to_light[1]);
   for (double& v : to_light) v /= ll;
