@@ -27,9 +27,12 @@ void add_context(const std::string& suite_name) {
   benchmark::AddCustomContext("raypack_version", raypack::version());
   benchmark::AddCustomContext("cpu_model", raypack::cpu_name());
   benchmark::AddCustomContext("bvh_crossover", std::to_string(raypack::bvh_crossover()));
-  for (Isa isa : {Isa::Scalar, Isa::Avx2, Isa::Avx512})
+  for (Isa isa : {Isa::Scalar, Isa::Avx2, Isa::Avx512}) {
     benchmark::AddCustomContext(std::string("bvh_crossover_") + raypack::isa_name(isa),
                                 std::to_string(raypack::bvh_crossover(isa)));
+    benchmark::AddCustomContext(std::string("bvh_stream_crossover_") + raypack::isa_name(isa),
+                                std::to_string(raypack::bvh_stream_crossover(isa)));
+  }
   benchmark::AddCustomContext("isa_best", raypack::isa_name(raypack::best_isa()));
   benchmark::AddCustomContext("isa_auto", resolved ? raypack::isa_name(chosen) : "unresolved (bad RAYPACK_ISA)");
   std::string paths;

@@ -52,12 +52,15 @@ const char* xsimd_version() {
   return RAYPACK_STR(XSIMD_VERSION_MAJOR) "." RAYPACK_STR(XSIMD_VERSION_MINOR) "." RAYPACK_STR(XSIMD_VERSION_PATCH);
 }
 
-std::size_t bvh_crossover(Isa isa) {
-  if (isa == Isa::Auto) {
-    Isa chosen = Isa::Scalar;
-    isa = resolve_isa(Isa::Auto, &chosen).ok() ? chosen : Isa::Scalar;
-  }
-  return detail::crossover_for(isa);
+namespace {
+Isa resolved(Isa isa) {
+  if (isa != Isa::Auto) return isa;
+  Isa chosen = Isa::Scalar;
+  return resolve_isa(Isa::Auto, &chosen).ok() ? chosen : Isa::Scalar;
 }
+}  // namespace
+
+std::size_t bvh_crossover(Isa isa) { return detail::crossover_for(resolved(isa), detail::Workload::Render); }
+std::size_t bvh_stream_crossover(Isa isa) { return detail::crossover_for(resolved(isa), detail::Workload::Stream); }
 
 }  // namespace raypack

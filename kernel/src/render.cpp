@@ -99,7 +99,7 @@ Status render(const Scene& scene, const Camera& camera, const RenderOptions& opt
   const detail::IsaKernels& k = detail::kernels(isa);
   if (int(options.accel) < 0 || int(options.accel) > int(Accel::Bvh))
     return {StatusCode::InvalidArgument, "render: options.accel " + std::to_string(int(options.accel)) + " is unknown"};
-  const detail::SceneView view = detail::view_of(scene.data(), options.accel, isa);
+  const detail::SceneView view = detail::view_of(scene.data(), options.accel, isa, detail::Workload::Render);
   if (int(options.method) < 0 || int(options.method) > int(Method::Precise))
     return {StatusCode::InvalidArgument, "render: options.method " + std::to_string(int(options.method)) + " is unknown"};
   if (int(options.shading) < 0 || int(options.shading) > int(Shading::Facing))

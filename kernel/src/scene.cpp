@@ -12,8 +12,8 @@
 namespace raypack {
 namespace detail {
 
-SceneView view_of(const SceneData& d, Accel accel, Isa isa) {
-  const Bvh* bvh = d.bvh && uses_bvh(accel, d.sphere_count, isa) ? d.bvh.get() : nullptr;
+SceneView view_of(const SceneData& d, Accel accel, Isa isa, Workload w) {
+  const Bvh* bvh = d.bvh && uses_bvh(accel, d.sphere_count, isa, w) ? d.bvh.get() : nullptr;
   return SceneView{d.sphere_count, d.padded_count, d.cx.data(), d.cy.data(), d.cz.data(),
                    d.radius.data(), d.radius2.data(), d.albedo_r.data(),
                    d.albedo_g.data(), d.albedo_b.data(), d.light_count, d.light_x.data(),

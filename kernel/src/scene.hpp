@@ -56,8 +56,8 @@ struct SceneView {
   std::size_t shadow_grid_count;
 };
 
-/// The view for one call on `isa` (resolved, not Auto); `accel` decides
-/// whether it carries the BVH.
-SceneView view_of(const SceneData& data, Accel accel, Isa isa);
+/// The view for one call on `isa` (resolved, not Auto); `accel` (and for
+/// Auto, the sphere count and the workload) decides whether it carries the BVH.
+SceneView view_of(const SceneData& data, Accel accel, Isa isa, Workload w);
 
 }  // namespace raypack::detail

@@ -83,7 +83,7 @@ Status intersect(const Scene& scene, Isa isa, Method method, Accel accel, std::s
   if (normals != 0 && normals != 3)
     return invalid("intersect: hits.ng_x, ng_y and ng_z must be all null or all set");
   if (count == 0) return {};
-  const detail::SceneView view = detail::view_of(scene.data(), accel, chosen);
+  const detail::SceneView view = detail::view_of(scene.data(), accel, chosen, detail::Workload::Stream);
   detail::SharedOriginStorage storage;
   detail::SharedOriginSpheres spheres;
   const detail::SharedOriginSpheres* shared = nullptr;
@@ -109,7 +109,7 @@ Status occluded(const Scene& scene, Isa isa, Method method, Accel accel, std::si
     return s;
   if (occluded == nullptr) return invalid("occluded: occluded is null");
   if (count == 0) return {};
-  detail::kernels(chosen).occluded_stream(detail::view_of(scene.data(), accel, chosen), method, 0, count, rays, occluded);
+  detail::kernels(chosen).occluded_stream(detail::view_of(scene.data(), accel, chosen, detail::Workload::Stream), method, 0, count, rays, occluded);
   return {};
 }
 

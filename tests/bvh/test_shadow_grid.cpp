@@ -105,7 +105,7 @@ void expect_grid_matches_brute(const detail::SceneView& view, const std::vector<
 TEST(ShadowGrid, ScalarGridAnswersAreBruteForcesAndItServesTheRays) {
   for (const tools::SceneDesc& desc : scenes()) {
     const Scene scene = scene_of(desc);
-    const detail::SceneView view = detail::view_of(scene.data(), Accel::Bvh, Isa::Scalar);
+    const detail::SceneView view = detail::view_of(scene.data(), Accel::Bvh, Isa::Scalar, detail::Workload::Stream);
     ASSERT_EQ(view.shadow_grid_count, kLights.size()) << desc.name;
     for (std::size_t l = 0; l < kLights.size(); ++l) {
       const float to_light[3] = {view.light_x[l], view.light_y[l], view.light_z[l]};
@@ -158,7 +158,7 @@ TEST_P(ShadowGridOnIsa, OccludedAlongTheLightsMatchesBruteForce) {
   RAYPACK_SKIP_IF_UNSUPPORTED(GetParam());
   for (const tools::SceneDesc& desc : scenes()) {
     const Scene scene = scene_of(desc);
-    const detail::SceneView view = detail::view_of(scene.data(), Accel::Bvh, GetParam());
+    const detail::SceneView view = detail::view_of(scene.data(), Accel::Bvh, GetParam(), detail::Workload::Stream);
     for (std::size_t l = 0; l < kLights.size(); ++l) {
       const float to_light[3] = {view.light_x[l], view.light_y[l], view.light_z[l]};
       StreamRays rays;

@@ -33,7 +33,10 @@ int run_info(const Args& args) {
   }
   std::printf("auto: %s%s%s%s\n", isa_name(chosen), env ? " (RAYPACK_ISA=" : " (RAYPACK_ISA unset)",
               env ? env : "", env ? ")" : "");
-  std::printf("accel auto: the BVH above %zu spheres on this path (scalar: %zu), brute force up to it\n", bvh_crossover(), bvh_crossover(Isa::Scalar));
+  std::printf("accel auto: renders use the BVH above %zu spheres on this path (scalar: %zu), brute force up to it\n",
+              bvh_crossover(), bvh_crossover(Isa::Scalar));
+  std::printf("accel auto: ray streams use the BVH above %zu spheres on this path (scalar: %zu)\n",
+              bvh_stream_crossover(), bvh_stream_crossover(Isa::Scalar));
   return kExitOk;
 }
 

@@ -198,11 +198,15 @@ unsigned isa_width(Isa isa);
 /// The CPU's brand string (CPUID), e.g. for benchmark context.
 std::string cpu_name();
 
-/// Accel::Auto uses the BVH for scenes with more spheres than this on `isa`
-/// (Auto: the path Auto picks here): the measured crossover of brute force
-/// and the BVH, 128 spheres on the SIMD paths and 16 on the scalar one (see
-/// the README).
+/// Accel::Auto renders through the BVH scenes with more spheres than this on
+/// `isa` (Auto: the path Auto picks here): the measured crossover of brute
+/// force and the BVH for renders, 768 spheres on AVX-512, 512 on AVX2 and
+/// 128 on the scalar path (see the README).
 std::size_t bvh_crossover(Isa isa = Isa::Auto);
+
+/// The same for the ray-stream calls (intersect, occluded), which cull
+/// nothing per tile: 128 spheres on the SIMD paths, 16 on the scalar one.
+std::size_t bvh_stream_crossover(Isa isa = Isa::Auto);
 
 const char* version();
 const char* xsimd_version();

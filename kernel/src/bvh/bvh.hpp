@@ -83,24 +83,40 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
                                const float* cz, const float* radius, const float* radius2,
                                unsigned threads);
 
-/// Scenes with more spheres than this render faster through the BVH, per
-/// ISA: both paths cull per 16x16 tile (brute force: tile_cull.hpp; the BVH:
-/// tile scenes, tile_scene.hpp). Measured on random-N, 1024x768, Lambert +
-/// shadows, one thread, ms brute / BVH: AVX-512 3.3 / 4.3 at 64 spheres,
-/// 4.5 / 4.7 at 128, 6.7 / 6.7 at 192, 6.2 / 5.4 at 256; AVX2 5.0 / 5.8,
-/// 6.5 / 6.4, 10.1 / 8.8, 9.5 / 7.6; scalar 10.2 / 12.2 at 8, 21.7 / 21.1 at
-/// 16, 27.6 / 22.4 at 24, 42.1 / 23.9 at 64 (its shadow rays test every
-/// sphere one ray at a time, where the BVH's shadow grid tests a few).
-inline constexpr std::size_t kBvhCrossoverSimd = 128;
-inline constexpr std::size_t kBvhCrossoverScalar = 16;
+/// What a call does with the scene: renders cull per 16x16 tile (brute
+/// force: tile_cull.hpp and shadow/tile_casters.hpp; the BVH: tile scenes,
+/// tile_scene.hpp), ray streams do not, so the two cross at different sizes.
+enum class Workload { Render, Stream };
 
-inline std::size_t crossover_for(Isa isa) { return isa == Isa::Scalar ? kBvhCrossoverScalar : kBvhCrossoverSimd; }
+/// Renders of scenes with more spheres than this are faster through the BVH,
+/// per ISA. Measured at 5697e03 on random-N, 1024x768, Lambert + shadows, one
+/// thread, medians of 7, ms brute / BVH: AVX-512 4.5 / 6.2 at 256 spheres,
+/// 5.9 / 6.9 at 512, 7.3 / 7.8 at 768, 8.7 / 8.3 at 1,024; AVX2 7.9 / 8.5 at
+/// 512, 10.1 / 9.6 at 768; scalar 16.3 / 20.3 at 16, 23.1 / 28.2 at 64,
+/// 25.8 / 27.8 at 128, 30.0 / 28.8 at 256. (Before the per-tile shadow
+/// casters the renders crossed at 128 spheres on AVX2 and AVX-512 and at 16
+/// on scalar, whose shadow rays tested every sphere one by one.)
+inline constexpr std::size_t kBvhCrossoverAvx512 = 768;
+inline constexpr std::size_t kBvhCrossoverAvx2 = 512;
+inline constexpr std::size_t kBvhCrossoverScalar = 128;
+/// Ray streams (intersect, occluded): the renders' crossovers from before the
+/// tile culling, which the stream calls never had. At 256 spheres on AVX-512
+/// brute force traces 42 Mrays/s of camera rays, the BVH 74 (short suite at
+/// 6cf64a1); not measured at other sizes.
+inline constexpr std::size_t kStreamCrossoverSimd = 128;
+inline constexpr std::size_t kStreamCrossoverScalar = 16;
 
-/// Whether `accel` (Auto resolved by the sphere count, for the ISA the call runs on) uses the BVH.
-inline bool uses_bvh(Accel accel, std::size_t sphere_count, Isa isa) {
+inline std::size_t crossover_for(Isa isa, Workload w = Workload::Render) {
+  if (w == Workload::Stream) return isa == Isa::Scalar ? kStreamCrossoverScalar : kStreamCrossoverSimd;
+  return isa == Isa::Scalar ? kBvhCrossoverScalar : isa == Isa::Avx2 ? kBvhCrossoverAvx2 : kBvhCrossoverAvx512;
+}
+
+/// Whether `accel` (Auto resolved by the sphere count, for the ISA the call
+/// runs on and what it does) uses the BVH.
+inline bool uses_bvh(Accel accel, std::size_t sphere_count, Isa isa, Workload w) {
   if (accel == Accel::Brute) return false;
   if (accel == Accel::Bvh) return true;
-  return sphere_count > crossover_for(isa);
+  return sphere_count > crossover_for(isa, w);
 }
 
 }  // namespace raypack::detail
