@@ -102,8 +102,8 @@ struct Bounds {
   __m128 lo = _mm_set1_ps(std::numeric_limits<float>::infinity());
   __m128 hi = _mm_sub_ps(_mm_setzero_ps(), _mm_set1_ps(std::numeric_limits<float>::infinity()));
   __m128 clo = lo, chi = hi;
-  void grow(__m128 plo, __m128 phi) { grow(plo, phi, _mm_add_ps(plo, phi)); }  // the sum centroid2() makes
-  void grow(__m128 plo, __m128 phi, __m128 c) {
+  void grow(__m128 plo, __m128 phi) {
+    const __m128 c = _mm_add_ps(plo, phi);  // the sum centroid2() makes
     lo = _mm_min_ps(lo, plo), hi = _mm_max_ps(hi, phi);
     clo = _mm_min_ps(clo, c), chi = _mm_max_ps(chi, c);
   }
