@@ -27,7 +27,7 @@ add_test(NAME embedding.c99_consumer COMMAND raypack_embedding_c99)
 # and through add_subdirectory. They get this build's compilers and flags.
 set(_consumer_env "CC=${CMAKE_C_COMPILER}" "CXX=${CMAKE_CXX_COMPILER}" "CMAKE_GENERATOR=${CMAKE_GENERATOR}"
     "CFLAGS=${CMAKE_C_FLAGS}" "CXXFLAGS=${CMAKE_CXX_FLAGS}" "LDFLAGS=${CMAKE_EXE_LINKER_FLAGS}"
-    "RAYPACK_LIBDIR=${CMAKE_INSTALL_LIBDIR}" "RAYPACK_ISA_OPT=${RAYPACK_ISA_OPT}")
+    "RAYPACK_LIBDIR=${CMAKE_INSTALL_LIBDIR}" "RAYPACK_ISA_OPT=-O1")
 set(_consumer_script ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.sh)
 if(RAYPACK_INSTALL)
   add_test(NAME embedding.install_and_consume
@@ -36,9 +36,9 @@ if(RAYPACK_INSTALL)
 endif()
 add_test(NAME embedding.add_subdirectory
   COMMAND ${_consumer_script} subdir ${raypack_SOURCE_DIR} ${raypack_BINARY_DIR})
-# It compiles the library again (three ISA units at this build's RAYPACK_ISA_OPT):
-# under the sanitizers with -O1 it took 2 to 3 minutes on 2 cores (it ran past
-# 300 s at -O3 while other tests ran).
+# It compiles the library again. The test checks how a consumer's build wires
+# raypack in, not its speed, so the ISA units are compiled at -O1 (the slowest
+# step of the whole suite at -O3).
 set_tests_properties(embedding.add_subdirectory PROPERTIES TIMEOUT 900 ENVIRONMENT "${_consumer_env}")
 
 # Stream throughput next to the renderer (not a test: run by hand, JSON out).
