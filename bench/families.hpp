@@ -37,11 +37,9 @@ void report_frame(benchmark::State& state, const FrameStats& frame, bool with_sh
 benchmark::internal::Benchmark* timing(benchmark::internal::Benchmark* b, unsigned threads);
 /// The scene-build families (raypack's and Embree's): manual time in ms.
 /// Each run of a build benchmark (each repetition) builds its scene once
-/// untimed before its timed builds. The first
-/// build in a process takes fresh memory from the kernel and varies most: a
-/// million spheres, one thread, alone in each of five fresh processes, took
-/// raypack 330 to 571 ms and Embree 512 to 611 ms. With min_time 0.1 s the
-/// suite times a single build at that size, so it used to report that one.
+/// untimed before its timed builds: the first build in a process takes fresh
+/// memory from the kernel and varies most, and with the suite's short
+/// minimum time a large scene is timed by a single build.
 benchmark::internal::Benchmark* build_timing(benchmark::internal::Benchmark* b);
 
 /// Brute-force tests per second guessed per path, one core, for deciding what

@@ -122,9 +122,9 @@ void bm_embree_occlude(benchmark::State& state, std::string scene_name, embree::
 /// Embree's scene build on a device of `threads` threads: the vertex buffer
 /// filled and rtcCommitScene, as EmbreeScene times it.
 void bm_embree_build(benchmark::State& state, std::string scene_name, unsigned threads) {
-  // Measured: while a device of more threads is alive, a threads=1 device's
-  // rtcCommitScene runs on those threads too (the suite's one- and two-thread
-  // builds took the same time). The cached scenes go before any build.
+  // While a device of more threads is alive, a threads=1 device's
+  // rtcCommitScene runs on those threads too, so the cached scenes (and
+  // their devices) go before any build.
   embree_cache().clear();
   const tools::SceneDesc& desc = bench_scene_desc(scene_name);
   { const embree::EmbreeScene untimed(desc, threads); }  // the first build (build_timing in families.hpp)

@@ -131,8 +131,8 @@ FrameStats Renderer::render(unsigned threads, Image* image) const {
   const float aspect = float(width_) / float(height_);
   const Vec3f orig = camera_to_world_.mult_vec_matrix(Vec3f(0.f));
   // The workers take everything by value but the total, which sits on a cache
-  // line of its own: a worker's write to it used to evict the locals the
-  // other reads for every pixel (two threads were 4x slower than one).
+  // line of its own: a worker's write to a shared line would evict the locals
+  // the other reads for every pixel.
   struct alignas(64) Total {
     std::atomic<uint64_t> n{0};
   } shadow_total;

@@ -36,8 +36,8 @@ inline void intersect_nearest(const detail::SceneView& s, const RayPacket<Lane>&
 /// discriminant up to rounding, and k carries a slack far above that rounding,
 /// so the skip never drops a sphere the method's exact test accepts. Methods
 /// that keep their own float behaviour on display (naive, geometric) opt out.
-/// Forced inline: called out of line, the packets went through memory and
-/// stable's render ran about 8% slower (default scene, AVX-512, side by side).
+/// Forced inline: called out of line, the packets would go through memory
+/// on every call.
 template <class Method, class Lane, class Index>
 RAYPACK_HOT_INLINE void intersect_nearest_shared_origin(const detail::SceneView& s,
                                             const detail::SharedOriginSpheres& shared,

@@ -51,9 +51,7 @@ inline float select(bool m, float a, float b) { return m ? a : b; }
 inline double select(bool m, double a, double b) { return m ? a : b; }
 inline bool any(bool m) { return m; }
 inline bool all(bool m) { return m; }
-inline float load(const float* p) { return *p; }
 inline void store(float v, float* p) { *p = v; }
-inline float lane(float v, std::size_t) { return v; }
 
 // --- batch overloads --------------------------------------------------------
 // select, any and all for batches are xsimd's own, found by argument-dependent lookup.

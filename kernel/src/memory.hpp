@@ -1,10 +1,9 @@
 // Big arrays: 64-byte aligned, and backed by transparent huge pages when they
 // are large enough to gain from them.
 //
-// Measured on the CI machine (a VM): touching 64 MiB of fresh 4 KiB pages
-// takes about 190 ms, one page fault every 12 us; with MADV_HUGEPAGE 15 ms.
-// A commit of a million spheres allocates about 80 MiB, so page faults were a
-// third of its time. Blocks of kHugePage bytes or more are aligned to and
+// A page fault is slow on a virtual machine, and a commit of a million
+// spheres touches tens of MiB of fresh memory, so big arrays fault in 2 MiB
+// pages instead of 4 KiB ones. Blocks of kHugePage bytes or more are aligned to and
 // rounded up to kHugePage and advised as huge pages; smaller ones are only
 // 64-byte aligned (a cache line, one zmm).
 #pragma once
@@ -36,7 +35,7 @@ struct BigAllocator {
   void deallocate(T* p, std::size_t) noexcept { free_big(p); }
   /// Elements made without a value (vector(n), resize(n), emplace_back()) are
   /// default-initialised, not zeroed: big arrays are written in full right
-  /// after they are sized, and zeroing them first was one more pass over
+  /// after they are sized, and zeroing them first would be one more pass over
   /// memory. Give a value (assign(n, 0)) where zeros are wanted.
   template <class U>
   void construct(U* p) noexcept(std::is_nothrow_default_constructible<U>::value) {

@@ -122,9 +122,9 @@ Status render(const Scene& scene, const Camera& camera, const RenderOptions& opt
   threads = std::min(threads, detail::max_workers());
   // Workers take runs of consecutive tiles (row-major): a whole band of tiles
   // when there are bands enough for 8 runs a thread. Threads that write into
-  // one cache line slow each other down: with single 16x16 tiles handed out
-  // in turn, neighbouring tiles share a line of the framebuffer at every
-  // row, and two threads rendered the default scene slower than one.
+  // one cache line slow each other down, and single 16x16 tiles handed out
+  // in turn would share a line of the framebuffer with their neighbours at
+  // every row.
   const uint64_t runs_wanted = uint64_t(threads) * 8;
   const uint64_t run = tiles_y >= runs_wanted ? tiles_x : std::max<uint64_t>(1, tile_count / runs_wanted);
   const uint64_t run_count = (tile_count + run - 1) / run;

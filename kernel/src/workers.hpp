@@ -1,8 +1,8 @@
 // Worker threads kept between calls: a render or a build hands its work to
 // them instead of starting threads every time.
 //
-// Measured on the CI machine (2 vCPUs): starting and joining one thread costs
-// 0.1 to 0.3 ms, a tenth of a default-scene frame on two threads.
+// Starting and joining a thread costs a noticeable part of a short frame,
+// so the threads live as long as the process.
 #pragma once
 
 #include <functional>

@@ -43,11 +43,11 @@ enum class StatusCode : int {
 };
 
 /// Result of every fallible call. `message` names the argument, index and value.
+/// A default-constructed Status is success (code Ok, empty message).
 struct Status {
   StatusCode code = StatusCode::Ok;
   std::string message;
   bool ok() const { return code == StatusCode::Ok; }
-  static Status success() { return {}; }
 };
 
 /// Default surface albedo: the average reflectance of real-world surfaces.
@@ -200,12 +200,12 @@ std::string cpu_name();
 
 /// Accel::Auto renders through the BVH scenes with more spheres than this on
 /// `isa` (Auto: the path Auto picks here): the measured crossover of brute
-/// force and the BVH for renders, 768 spheres on AVX-512, 512 on AVX2 and
-/// 128 on the scalar path (see the README).
+/// force and the BVH for renders, one per ISA (`raypack info` prints them;
+/// docs/acceleration.md says how they are measured).
 std::size_t bvh_crossover(Isa isa = Isa::Auto);
 
 /// The same for the ray-stream calls (intersect, occluded), which cull
-/// nothing per tile: 128 spheres on the SIMD paths, 16 on the scalar one.
+/// nothing per tile and so cross at fewer spheres than renders.
 std::size_t bvh_stream_crossover(Isa isa = Isa::Auto);
 
 const char* version();

@@ -32,9 +32,9 @@ constexpr uint32_t kSlotLeaf = 2;
 /// With several threads, ranges of at least kBlockedRange spheres are bounded,
 /// binned and partitioned in blocks of kBlock, on all of them. The bins are exact
 /// (min, max, sums) and a partition's order never reaches the tree (see
-/// emit_leaf), so the tree is the same on any number of threads. Blocks of
-/// 2^14 built a million spheres on two threads about 10% faster than 2^15;
-/// at 65,536 spheres neither 2^13 nor 2^14 beat the serial root.
+/// emit_leaf), so the tree is the same on any number of threads. Smaller
+/// ranges stay serial: below kBlockedRange the blocks' merge costs more than
+/// the second thread saves.
 constexpr uint32_t kBlock = 1u << 14;
 constexpr uint32_t kBlockedRange = 4 * kBlock;
 
@@ -121,8 +121,6 @@ class Builder {
     c.leaf = r.size() == 1 || (r.size() <= kBvhMaxLeaf && double(r.size()) <= c.split.cost);
     return c;
   }
-  /// Whether a child may still be split to fill a free slot of its node: a
-  /// slot costs nothing (the 8 boxes are tested in one go), a sphere test does.
   /// A range of spheres that are all bit-for-bit the same sphere becomes the
   /// one with the lowest index: every ray meets them all at the same t and
   /// the lowest index wins that tie, so the others can never be reported
@@ -144,6 +142,8 @@ class Builder {
     bounds(one);
     return one;
   }
+  /// Whether a child may still be split to fill a free slot of its node: a
+  /// slot costs nothing (the 8 boxes are tested in one go), a sphere test does.
   static bool fills_slot(const Child& c) { return c.range.size() > 1 && (!c.leaf || c.range.size() > kSlotLeaf); }
   /// A leaf lists its spheres by scene index. Everything else in the tree
   /// depends only on which spheres each range holds, never on their order in
@@ -404,7 +404,8 @@ void Builder::build_root(const Range& range) {
     for (std::size_t j; (j = next.fetch_add(1)) < job_count;) {
       try {
         const std::size_t c = jobs[j];
-        // Measured: about n / 16 nodes (full nodes, leaves of 2 to 4 spheres).
+        // Room for the subtree's nodes: n / 12 covers 8-wide nodes over
+        // leaves of 2 to 4 spheres, with some to spare.
         subtrees[c].nodes.reserve(children[c].range.size() / 12 + 8);
         subtrees[c].spheres.id.reserve(children[c].range.size());
         Builder sub(prims_, subtrees[c], spheres_, scratch_);

@@ -89,20 +89,16 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
 enum class Workload { Render, Stream };
 
 /// Renders of scenes with more spheres than this are faster through the BVH,
-/// per ISA. Measured at 5697e03 on random-N, 1024x768, Lambert + shadows, one
-/// thread, medians of 7, ms brute / BVH: AVX-512 4.5 / 6.2 at 256 spheres,
-/// 5.9 / 6.9 at 512, 7.3 / 7.8 at 768, 8.7 / 8.3 at 1,024; AVX2 7.9 / 8.5 at
-/// 512, 10.1 / 9.6 at 768; scalar 16.3 / 20.3 at 16, 23.1 / 28.2 at 64,
-/// 25.8 / 27.8 at 128, 30.0 / 28.8 at 256. (Before the per-tile shadow
-/// casters the renders crossed at 128 spheres on AVX2 and AVX-512 and at 16
-/// on scalar, whose shadow rays tested every sphere one by one.)
+/// per ISA: the sphere count where random-N renders (1024x768, Lambert and
+/// shadows, one thread) through brute force and through the BVH take the same
+/// time. Wider lanes keep brute force ahead for longer, because a tile's
+/// culled list and shadow casters leave it few spheres a packet.
 inline constexpr std::size_t kBvhCrossoverAvx512 = 768;
 inline constexpr std::size_t kBvhCrossoverAvx2 = 512;
 inline constexpr std::size_t kBvhCrossoverScalar = 128;
-/// Ray streams (intersect, occluded): the renders' crossovers from before the
-/// tile culling, which the stream calls never had. At 256 spheres on AVX-512
-/// brute force traces 42 Mrays/s of camera rays, the BVH 74 (short suite at
-/// 6cf64a1); not measured at other sizes.
+/// Ray streams (intersect, occluded) cull nothing per tile, so every ray
+/// tests every sphere by brute force and the BVH pays off at far fewer
+/// spheres than in a render.
 inline constexpr std::size_t kStreamCrossoverSimd = 128;
 inline constexpr std::size_t kStreamCrossoverScalar = 16;
 

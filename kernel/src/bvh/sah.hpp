@@ -29,7 +29,7 @@ struct Prim {
   float centroid2(int axis) const { return lo[axis] + hi[axis]; }
   /// The corners as SSE rows (x, y, z, 0). Lane 3 of `lo` is cleared: the
   /// id's bits read as a float are a denormal, and arithmetic on denormals
-  /// is slow (it made the whole build a third slower).
+  /// is slow.
   __m128 lo4() const { return _mm_and_ps(_mm_loadu_ps(lo), _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0))); }
   __m128 hi4() const { return _mm_loadu_ps(hi); }
 };

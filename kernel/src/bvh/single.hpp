@@ -151,8 +151,8 @@ inline void single_nearest(const detail::Bvh& bvh, const SingleRay& s, float& be
     const detail::BvhNode& node = bvh.nodes[e.ref];
     float near[detail::kBvhWidth];
     uint32_t bits = single_children<C>(w, node, best_t, near);
-    // Insertion sort straight onto the stack, farthest first (a separate
-    // array copied over became a memcpy call per node).
+    // Insertion sort straight onto the stack, farthest first, so no sorted
+    // copy has to be moved onto it (the compiler makes that a memcpy call).
     const std::size_t base = top;
     for (; bits != 0; bits &= bits - 1) {
       const unsigned c = unsigned(__builtin_ctz(bits));

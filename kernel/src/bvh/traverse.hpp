@@ -173,8 +173,8 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
     const detail::BvhNode& node = bvh.nodes[e.ref];
     float near[detail::kBvhWidth];
     uint32_t bits = beam_children<Lane>(beam, node, limit, near);
-    // Insertion sort straight onto the stack, farthest first (a separate
-    // array copied over became a memcpy call per node).
+    // Insertion sort straight onto the stack, farthest first, so no sorted
+    // copy has to be moved onto it (the compiler makes that a memcpy call).
     const std::size_t base = top;
     for (; bits != 0; bits &= bits - 1) {
       const unsigned c = unsigned(__builtin_ctz(bits));

@@ -20,7 +20,7 @@ struct PreciseMethod {
   static constexpr bool kRefinesInDouble = false;
 
   /// The float prefilter is forced inline (as stable's test is): out of
-  /// line, every shadow packet's test of every sphere was a call.
+  /// line, every shadow packet's test of every sphere would be a call.
   template <class Lane>
   RAYPACK_HOT_INLINE static MaskOf<Lane> intersect(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
                                                     const Lane& tmax, Lane& t) {

@@ -22,9 +22,9 @@ inline SphereLanes<Lane> broadcast_sphere(const detail::SceneView& s, std::size_
 /// Per-lane load of array[id]; `id` holds int32 bits and must be a valid index in every lane.
 /// Plain loads, inline: xsimd 8.1's batch gather is a generic element-by-
 /// element loop in an out-of-line call. Not the hardware gather either: AVX2
-/// vgatherdps gave wrong lanes under the qemu Haswell emulation that ctest's
-/// qemu.haswell runs (native runs agreed); on AVX-512, renders measured the
-/// same either way (default scene and random-65536, one thread, 4 rounds).
+/// vgatherdps gives wrong lanes under the qemu Haswell emulation that ctest's
+/// qemu.haswell tests run on, and on AVX-512 it renders no faster than
+/// these loads.
 template <class Lane>
 inline Lane gather(const float* array, const Lane& id) {
   if constexpr (std::is_same_v<Lane, float>) {

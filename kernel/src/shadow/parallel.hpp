@@ -71,9 +71,8 @@ inline MaskOf<Lane> occluded_parallel(const detail::SceneView& s, const RayPacke
   if constexpr (kWidth<Lane> == 1) {
     return occluded_any<Method>(s, r, skip);
   } else {
-    // A few spheres are cheaper tested lane by lane than culled: the beam
-    // costs about as much as 8 to 12 per-lane tests (the default scene's 7
-    // spheres ran 7% more instructions through it on AVX2, callgrind).
+    // A few spheres are cheaper tested lane by lane than culled: building
+    // and testing the beam costs about as much as 8 to 12 per-lane tests.
     if (s.box_lo == nullptr || s.sphere_count < kParallelCullMin) return occluded_any<Method>(s, r, skip);
     const MaskOf<Lane> live = active(r);
     const MaskOf<Lane> inactive = lanes_not(live);
