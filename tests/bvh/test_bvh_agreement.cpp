@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "bvh_rays.hpp"
+#include "scene.hpp"
 
 namespace raypack::testing {
 namespace {
@@ -39,18 +40,38 @@ TEST_P(BvhAgreement, PointsScenes) {
   for (std::size_t n : {17, 1000, 4000}) check_scene(tools::points_scene(n, 3 + n), GetParam(), 200 + n);
 }
 
-TEST_P(BvhAgreement, AutoMatchesBothAboveAndBelowTheCrossover) {
-  RAYPACK_SKIP_IF_UNSUPPORTED(GetParam());
-  for (std::size_t n : {3, 3000}) {
+// Accel::Auto takes brute force up to the crossover `raypack info` prints
+// (bvh_stream_crossover for ray streams, bvh_crossover for renders) and the
+// BVH above it: the scene view a call gets carries the tree exactly when the
+// sphere count passes the crossover of its workload. On either side Auto's
+// hits are brute force's and the BVH's, bit for bit.
+TEST_P(BvhAgreement, AutoSwitchesToTheBvhJustAboveEachCrossover) {
+  const Isa isa = GetParam();
+  RAYPACK_SKIP_IF_UNSUPPORTED(isa);
+  const std::size_t stream = bvh_stream_crossover(isa), render = bvh_crossover(isa);
+  ASSERT_LT(stream, render) << "renders cull per tile, so they cross later than streams";
+  for (std::size_t n : {stream, stream + 1, render, render + 1}) {
     const Scene scene = scene_of(tools::random_scene(n, 11));
+    const detail::SceneData& data = scene.data();
+    ASSERT_NE(data.bvh, nullptr) << n << " spheres: a committed scene has its tree";
+    EXPECT_EQ(detail::view_of(data, Accel::Auto, isa, detail::Workload::Stream).bvh != nullptr, n > stream)
+        << n << " spheres, ray streams, crossover " << stream;
+    EXPECT_EQ(detail::view_of(data, Accel::Auto, isa, detail::Workload::Render).bvh != nullptr, n > render)
+        << n << " spheres, renders, crossover " << render;
     const StreamRays rays = camera_like_rays(16, -2.f, 2.f, 7.f, 5);
-    StreamHits a(rays.size()), b(rays.size());
-    ASSERT_TRUE(intersect(scene, GetParam(), Method::Stable, rays.size(), rays.view(), a.view()).ok());
-    ASSERT_TRUE(intersect(scene, GetParam(), Method::Stable, Accel::Brute, rays.size(), rays.view(), b.view()).ok());
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-      EXPECT_EQ(a.sphere[i], b.sphere[i]) << "ray " << i;
-      EXPECT_EQ(float_bits(a.t[i]), float_bits(b.t[i])) << "ray " << i;
+    StreamHits autos(rays.size());
+    ASSERT_TRUE(intersect(scene, isa, Method::Stable, rays.size(), rays.view(), autos.view()).ok());
+    std::size_t hits = 0;
+    for (Accel forced : {Accel::Brute, Accel::Bvh}) {
+      StreamHits other(rays.size());
+      ASSERT_TRUE(intersect(scene, isa, Method::Stable, forced, rays.size(), rays.view(), other.view()).ok());
+      for (std::size_t i = 0; i < rays.size(); ++i) {
+        EXPECT_EQ(autos.sphere[i], other.sphere[i]) << n << " spheres, ray " << i;
+        EXPECT_EQ(float_bits(autos.t[i]), float_bits(other.t[i])) << n << " spheres, ray " << i;
+        hits += autos.sphere[i] >= 0;
+      }
     }
+    EXPECT_GT(hits, rays.size() / 4) << n << " spheres: the rays should hit something";
   }
 }
 

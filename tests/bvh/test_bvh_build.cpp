@@ -1,9 +1,12 @@
 // The BVH build: the same tree, byte for byte, for any number of build
 // threads, and within the memory bound of 64 bytes a sphere. The tree is read
 // through Scene::data() (kernel/src/scene.hpp), the layout the kernels see.
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "scene.hpp"
@@ -25,16 +28,63 @@ Scene committed(const tools::SceneDesc& desc, unsigned threads) {
   return scene;
 }
 
+/// Whether two arrays hold the same bytes (floats compared as bits: -0 is not
+/// +0, and a NaN equals itself).
+template <class Array>
+bool same_bytes(const Array& a, const Array& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
+}
+
+/// Every byte the kernels read: nodes, every leaf row (padding included),
+/// the root box and the depth.
 void expect_same_tree(const detail::Bvh& a, const detail::Bvh& b, const std::string& what) {
   ASSERT_EQ(a.nodes.size(), b.nodes.size()) << what;
   ASSERT_EQ(a.spheres.count, b.spheres.count) << what;
   EXPECT_EQ(a.depth, b.depth) << what;
-  EXPECT_EQ(std::memcmp(a.nodes.data(), b.nodes.data(), a.nodes.size() * sizeof(detail::BvhNode)), 0) << what;
-  EXPECT_EQ(a.spheres.id, b.spheres.id) << what;
-  EXPECT_EQ(a.spheres.cx, b.spheres.cx) << what;
-  EXPECT_EQ(a.spheres.radius2, b.spheres.radius2) << what;
-  EXPECT_EQ(std::memcmp(a.root_lo, b.root_lo, sizeof a.root_lo), 0) << what;
-  EXPECT_EQ(std::memcmp(a.root_hi, b.root_hi, sizeof a.root_hi), 0) << what;
+  EXPECT_TRUE(same_bytes(a.nodes, b.nodes)) << what << ": nodes";
+  EXPECT_TRUE(same_bytes(a.spheres.id, b.spheres.id)) << what << ": id row";
+  EXPECT_TRUE(same_bytes(a.spheres.cx, b.spheres.cx)) << what << ": cx row";
+  EXPECT_TRUE(same_bytes(a.spheres.cy, b.spheres.cy)) << what << ": cy row";
+  EXPECT_TRUE(same_bytes(a.spheres.cz, b.spheres.cz)) << what << ": cz row";
+  EXPECT_TRUE(same_bytes(a.spheres.radius, b.spheres.radius)) << what << ": radius row";
+  EXPECT_TRUE(same_bytes(a.spheres.radius2, b.spheres.radius2)) << what << ": radius2 row";
+  EXPECT_EQ(std::memcmp(a.root_lo, b.root_lo, sizeof a.root_lo), 0) << what << ": root_lo";
+  EXPECT_EQ(std::memcmp(a.root_hi, b.root_hi, sizeof a.root_hi), 0) << what << ": root_hi";
+}
+
+// expect_same_tree itself: a copy of a tree with one bit changed anywhere it
+// compares is reported, each row on its own.
+TEST(BvhBuild, SameTreeCheckSeesEveryRow) {
+  tools::SceneDesc desc;
+  ASSERT_TRUE(tools::builtin_scene("random-500", 3, &desc));
+  const Scene scene = committed(desc, 1);
+  const detail::Bvh& tree = *scene.data().bvh;
+  EXPECT_NO_FATAL_FAILURE(expect_same_tree(tree, tree, "itself"));
+  const auto flip = [](auto& array, std::size_t at) {
+    unsigned char* byte = reinterpret_cast<unsigned char*>(array.data() + at);
+    byte[0] ^= 1u;
+  };
+  const std::size_t last = tree.spheres.count - 1;
+  using Change = void (*)(detail::Bvh&, std::size_t);
+  const Change changes[] = {
+      [](detail::Bvh& t, std::size_t) { t.nodes[0].hi_y[0] = std::nextafter(t.nodes[0].hi_y[0], 1e30f); },
+      [](detail::Bvh& t, std::size_t k) { std::swap(t.spheres.id[0], t.spheres.id[k]); },
+      [](detail::Bvh& t, std::size_t k) { t.spheres.cx[k] = -t.spheres.cx[k]; },
+      [](detail::Bvh& t, std::size_t k) { t.spheres.cy[k] = std::nextafter(t.spheres.cy[k], 1e30f); },
+      [](detail::Bvh& t, std::size_t k) { t.spheres.cz[k] = std::nextafter(t.spheres.cz[k], 1e30f); },
+      [](detail::Bvh& t, std::size_t k) { t.spheres.radius[k] = std::nextafter(t.spheres.radius[k], 1e30f); },
+      [](detail::Bvh& t, std::size_t k) { t.spheres.radius2[k] = std::nextafter(t.spheres.radius2[k], 1e30f); },
+      [](detail::Bvh& t, std::size_t) { t.root_lo[2] = std::nextafter(t.root_lo[2], -1e30f); },
+      [](detail::Bvh& t, std::size_t) { ++t.depth; },
+  };
+  for (const Change change : changes) {
+    detail::Bvh other = tree;
+    change(other, last);
+    EXPECT_NONFATAL_FAILURE(expect_same_tree(tree, other, "changed"), "changed");
+  }
+  detail::Bvh padded = tree;  // the padding after the last sphere is read as a full-width load
+  flip(padded.spheres.cx, tree.spheres.count);
+  EXPECT_NONFATAL_FAILURE(expect_same_tree(tree, padded, "padding"), "padding");
 }
 
 TEST(BvhBuild, SameTreeForAnyThreadCount) {
