@@ -11,7 +11,7 @@
 
 namespace raypack::bench {
 
-/// Short: the README's main job (a few minutes on 2 cores). Full: every size and method.
+/// Short: what tools/run.sh runs (a few minutes on 2 cores). Full: every size and method.
 enum class SuiteSize { Short, Full };
 
 struct SuiteConfig {

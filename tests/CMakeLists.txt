@@ -90,6 +90,9 @@ foreach(_cpu Nehalem Haswell)
                     --gtest_filter=-CliTest.* --gtest_brief=1)
 endforeach()
 
+# The README's code examples, compiled and run (tests/readme/CMakeLists.txt).
+add_subdirectory(readme)
+
 # Test directories owned by later work plug in here when they exist. The list
 # is a cache variable so one suite can be built alone (-DRAYPACK_TEST_DIRS=bvh).
 set(RAYPACK_TEST_DIRS "accuracy;embedding;bvh;hardening;reference_quad" CACHE STRING

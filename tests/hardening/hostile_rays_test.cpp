@@ -202,7 +202,7 @@ TEST_P(HostileRayTest, DefinedOnEveryPathOrRejected) {
                                           << " t " << got.t[kSlot] << " vs sphere " << scalar.sphere[kSlot] << " t "
                                           << scalar.t[kSlot];
       // The naive and geometric methods are kept to show where float formulas
-      // fail (README); the robust two must be right.
+      // fail (docs/accuracy.md); the robust two must be right.
       if (method != Method::Stable && method != Method::Precise) continue;
       for (std::size_t i = 0; i < rays.size(); ++i)
         EXPECT_EQ(judge(got, i, rays.at(i), kTarget, i == kSlot && h.miss_allowed), "")

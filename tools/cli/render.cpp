@@ -19,7 +19,7 @@ void render_usage(FILE* out) {
   std::fprintf(out,
                "usage: raypack render [SCENE.json] [--scene NAME] -o OUT.png|OUT.pfm [options]\n"
                "\n"
-               "  SCENE.json           a scene file (see README), or\n"
+               "  SCENE.json           a scene file (see docs/command.md), or\n"
                "  --scene NAME         a built-in scene: %s (default: default)\n"
                "  -o, --output FILE    .png (sRGB 8-bit) or .pfm (linear float); omit with --no-output\n"
                "  --no-output          render and report speed only\n"

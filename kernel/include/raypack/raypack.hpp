@@ -21,7 +21,7 @@ struct SceneData;
 /// the environment variable RAYPACK_ISA (scalar|avx2|avx512|auto) says otherwise.
 enum class Isa : int { Auto = 0, Scalar = 1, Avx2 = 2, Avx512 = 3 };
 
-/// Ray/sphere intersection formula. Stable is the default; see README for
+/// Ray/sphere intersection formula. Stable is the default; docs/accuracy.md says
 /// what each costs and where each fails.
 enum class Method : int { Stable = 0, Naive = 1, Geometric = 2, Precise = 3 };
 
