@@ -43,6 +43,14 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/bench_build_info.hpp CONTENT [
 #define RAYPACK_BENCH_KERNEL_FLAGS "@_kernel_flags@"
 ]=] @ONLY)
 target_include_directories(raypack_bench PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+# The commit the bench is built from (bench_commit.hpp), looked up at every
+# build so the context never names a stale one.
+add_custom_target(raypack_bench_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_commit.hpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/commit_header.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/bench_commit.hpp
+  COMMENT "Recording the commit for raypack_bench's context")
+add_dependencies(raypack_bench raypack_bench_commit)
 
 if(embree_FOUND)
   target_sources(raypack_bench PRIVATE baselines/embree_baseline.cpp)

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bench_build_info.hpp"
+#include "bench_commit.hpp"
 #include "families.hpp"
 #include "raypack/raypack.hpp"
 #include "suite.hpp"
@@ -25,6 +26,7 @@ void add_context(const std::string& suite_name) {
   Isa chosen = Isa::Auto;
   const bool resolved = raypack::resolve_isa(Isa::Auto, &chosen).ok();
   benchmark::AddCustomContext("raypack_version", raypack::version());
+  benchmark::AddCustomContext("raypack_commit", RAYPACK_BENCH_COMMIT);
   benchmark::AddCustomContext("cpu_model", raypack::cpu_name());
   benchmark::AddCustomContext("bvh_crossover", std::to_string(raypack::bvh_crossover()));
   for (Isa isa : {Isa::Scalar, Isa::Avx2, Isa::Avx512}) {

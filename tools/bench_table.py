@@ -86,55 +86,84 @@ def scalar_of(path, group):
     return group.get("raypack scalar.stable.brute")
 
 
-def print_tables(results, out=sys.stdout):
+def table_keys(results):
+    """The (family, scene, threads) groups in print order, build excluded (it has its own table)."""
     keys = sorted(results, key=lambda k: (FAMILY_ORDER.index(k[0]) if k[0] in FAMILY_ORDER else 9,
                                           scene_key(k[1]), k[2]))
-    for family, scene, threads in keys:
-        if family == "build":
-            continue  # print_build has its own table
-        group = results[(family, scene, threads)]
-        best = embree_best(group)
-        textbook = group.get("textbook scalar")
-        one = results.get((family, scene, 1), {})
+    return [k for k in keys if k[0] != "build"]
+
+
+def table_rows(results, key):
+    """One group's table: (headers, rows of formatted cells, the Embree API that was best or None).
+    The cells are what both the text table and the Markdown results print."""
+    family, scene, threads = key
+    group = results[key]
+    best = embree_best(group)
+    textbook = group.get("textbook scalar")
+    one = results.get((family, scene, 1), {})
+    headers = ["path", "Mrays/s", "primary", "x scalar", "x textbk", "x embree"]
+    if family == "intersect":
+        headers.append("Gtests/s")
+    if threads > 1:
+        headers.append("vs 1 thread")
+    rows = []
+    for path in sorted(group, key=lambda p: (p.split()[0] != "raypack", p)):
+        e = group[path]
+        r = rate(e)
+        prim = e.get("primary_rays_per_s")
+        row = [path, fmt(r / 1e6), fmt(prim / 1e6 if prim else None),
+               fmt(ratio(r, rate(scalar_of(path, group))), 2),
+               fmt(ratio(r, rate(textbook)), 2),
+               fmt(ratio(r, best[1] if best else None), 2)]
+        if family == "intersect":
+            t = e.get("tests_per_s")
+            row.append(fmt(t / 1e9 if t else None, 2))
+        if threads > 1:
+            row.append(fmt(ratio(r, rate(one.get(path))), 2))
+        rows.append(row)
+    return headers, rows, (best[0].split()[1] if best else None)
+
+
+def print_tables(results, out=sys.stdout):
+    for key in table_keys(results):
+        family, scene, threads = key
+        headers, rows, best = table_rows(results, key)
         print(f"\n== {family} / {scene} / threads {threads}: {FAMILY_TITLES.get(family, '')}", file=out)
-        extra = "  Gtests/s" if family == "intersect" else ""
-        scaling = "  vs 1 thread" if threads > 1 else ""
-        print(f"{'path':32s} {'Mrays/s':>9s} {'primary':>9s} {'x scalar':>9s} {'x textbk':>9s} "
-              f"{'x embree':>9s}{extra}{scaling}", file=out)
-        for path in sorted(group, key=lambda p: (p.split()[0] != "raypack", p)):
-            e = group[path]
-            r = rate(e)
-            prim = e.get("primary_rays_per_s")
-            line = (f"{path:32s} {fmt(r / 1e6):>9s} {fmt(prim / 1e6 if prim else None):>9s} "
-                    f"{fmt(ratio(r, rate(scalar_of(path, group))), 2):>9s} "
-                    f"{fmt(ratio(r, rate(textbook)), 2):>9s} "
-                    f"{fmt(ratio(r, best[1] if best else None), 2):>9s}")
-            if family == "intersect":
-                t = e.get("tests_per_s")
-                line += f" {fmt(t / 1e9 if t else None, 2):>9s}"
-            if threads > 1:
-                line += f" {fmt(ratio(r, rate(one.get(path))), 2):>12s}"
-            print(line, file=out)
+        widths = [32] + [9] * 5 + [9 if h == "Gtests/s" else 12 for h in headers[6:]]
+        print(" ".join([f"{headers[0]:{widths[0]}s}"] + [f"{h:>9s}" for h in headers[1:6]])
+              + "".join(f"  {h}" for h in headers[6:]), file=out)
+        for row in rows:
+            print(" ".join([f"{row[0]:{widths[0]}s}"] + [f"{c:>{w}s}" for c, w in zip(row[1:], widths[1:])]),
+                  file=out)
         if best:
-            print(f"{'':32s} (embree best API here: {best[0].split()[1]})", file=out)
+            print(f"{'':32s} (embree best API here: {best})", file=out)
 
 
-def print_build(results, out=sys.stdout):
-    """Scene build (spheres in, BVH built): raypack against Embree, bytes per sphere."""
+def build_rows(results):
+    """The build table: (headers, rows of formatted cells); "x embree" > 1 means raypack builds faster."""
     keys = sorted((k for k in results if k[0] == "build"), key=lambda k: (scene_key(k[1]), k[2]))
-    if not keys:
-        return
-    print("\n== build: add spheres + commit (raypack) / fill buffer + rtcCommitScene (Embree), wall time", file=out)
-    print(f"{'scene':16s} {'threads':>7s} {'raypack ms':>11s} {'embree ms':>10s} {'x embree':>9s} {'B/sphere':>9s}",
-          file=out)
+    headers = ["scene", "threads", "raypack ms", "embree ms", "x embree", "B/sphere"]
+    rows = []
     for _, scene, threads in keys:
         g = results[("build", scene, threads)]
         r, e = g.get("raypack bvh"), g.get("embree bvh")
         rt = r.get("real_time") if r else None
         et = e.get("real_time") if e else None
-        # "x embree" > 1 means raypack builds faster.
-        print(f"{scene:16s} {threads:7d} {fmt(rt):>11s} {fmt(et):>10s} {fmt(ratio(et, rt), 2):>9s} "
-              f"{fmt(r.get('bytes_per_sphere') if r else None):>9s}", file=out)
+        rows.append([scene, str(threads), fmt(rt), fmt(et), fmt(ratio(et, rt), 2),
+                     fmt(r.get("bytes_per_sphere") if r else None)])
+    return headers, rows
+
+
+def print_build(results, out=sys.stdout):
+    """Scene build (spheres in, BVH built): raypack against Embree, bytes per sphere."""
+    headers, rows = build_rows(results)
+    if not rows:
+        return
+    print("\n== build: add spheres + commit (raypack) / fill buffer + rtcCommitScene (Embree), wall time", file=out)
+    print(f"{headers[0]:16s} {headers[1]:>7s} {headers[2]:>11s} {headers[3]:>10s} {headers[4]:>9s} {headers[5]:>9s}",
+          file=out)
+    for row in rows:
+        print(f"{row[0]:16s} {row[1]:>7s} {row[2]:>11s} {row[3]:>10s} {row[4]:>9s} {row[5]:>9s}", file=out)
 
 
 def best_raypack(group, accels=("brute", "bvh")):
