@@ -86,9 +86,17 @@ def results_markdown(path, data, context, results, skipped):
                "accel, 'x textbk' over the textbook design, 'x embree' over Embree's best API on that "
                "scene. The machine is shared: compare ratios within this file, not absolute figures "
                "across files.")
+    load = context.get("load_avg")
+    cpus = context.get("num_cpus")
+    if load and cpus and load[0] > cpus:
+        out += ["", f"**The machine was busy**: its load average was {load[0]:.1f} on {cpus} CPUs when the "
+                "run started, so other work shared the cores. One-thread rows (CPU time) suffer least; "
+                "all-core rows and ratios between rows timed at different moments suffer most."]
     out += ["", "## Machine and build", ""]
-    rows = [[label, str(context[key])] for key, label in MACHINE_FIELDS if key in context]
+    rows = [[label, str(context[key]).strip().rstrip(";")] for key, label in MACHINE_FIELDS if key in context]
     rows.insert(0, ["commit", commit])
+    if load:
+        rows.insert(3, ["load average (1, 5, 15 min) at the start", ", ".join(f"{v:.1f}" for v in load)])
     out.append(md_table(["", "value"], rows, right_from=2))
     cells = crossovers(context)
     if cells:
