@@ -30,7 +30,11 @@ add_library(raypack ${RAYPACK_LIBRARY_TYPE}
   src/raypack.cpp
   src/isa/scalar.cpp
   src/isa/avx2.cpp
-  src/isa/avx512.cpp)
+  src/isa/avx512.cpp
+  src/profile.cpp
+  src/isa/profile_scalar.cpp
+  src/isa/profile_avx2.cpp
+  src/isa/profile_avx512.cpp)
 add_library(raypack::raypack ALIAS raypack)
 include(GNUInstallDirs)
 target_include_directories(raypack
@@ -58,12 +62,13 @@ target_compile_options(raypack PRIVATE -ffp-contract=off -fno-fast-math)
 # heavily templated ISA units several times faster under ASan.
 set(RAYPACK_ISA_OPT "-O3" CACHE STRING "Optimisation flag of the ISA units")
 set(_isa_common ${RAYPACK_ISA_OPT} -fno-trapping-math)
-set_source_files_properties(src/isa/scalar.cpp PROPERTIES
+# The profile's cut kernels (src/isa/profile_*.cpp) take their ISA's flags.
+set_source_files_properties(src/isa/scalar.cpp src/isa/profile_scalar.cpp PROPERTIES
   COMPILE_OPTIONS "${_isa_common}" COMPILE_DEFINITIONS "RAYPACK_ISA=isa_scalar")
-set_source_files_properties(src/isa/avx2.cpp PROPERTIES
+set_source_files_properties(src/isa/avx2.cpp src/isa/profile_avx2.cpp PROPERTIES
   COMPILE_OPTIONS "${_isa_common};-mavx2;-mfma"
   COMPILE_DEFINITIONS "RAYPACK_ISA=isa_avx2")
-set_source_files_properties(src/isa/avx512.cpp PROPERTIES
+set_source_files_properties(src/isa/avx512.cpp src/isa/profile_avx512.cpp PROPERTIES
   # -Wno-maybe-uninitialized: g++ 12 warns inside its own _mm512_undefined_ps
   # (avx512fintrin.h), not in raypack code.
   COMPILE_OPTIONS "${_isa_common};-mavx2;-mfma;-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw;-mavx512vl;-Wno-maybe-uninitialized;-Wno-uninitialized"

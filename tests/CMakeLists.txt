@@ -30,6 +30,7 @@ set(raypack_test_sources
   test_render.cpp
   test_lambert.cpp
   test_threads.cpp
+  test_profile.cpp
   test_scene_api.cpp
   test_dispatch.cpp
   test_scene_file.cpp)

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "raypack/profile.hpp"
 #include "test_support.hpp"
 
 #ifndef RAYPACK_CLI_PATH
@@ -134,6 +135,22 @@ TEST_F(CliTest, InfoReportsAutoChoice) {
   Isa want = Isa::Auto;
   ASSERT_TRUE(resolve_isa(Isa::Auto, &want).ok());
   EXPECT_THAT(r.out, HasSubstr(std::string("auto: ") + isa_name(want)));
+}
+
+TEST_F(CliTest, ProfilePrintsEveryStageAndTheCountersVerdict) {
+  const CliRun r = run({"profile", "--scene", "default", "--width", "64", "--height", "48", "--rounds", "1"});
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+  for (int k = 0; k < kRenderStageCount; ++k) EXPECT_THAT(r.out, HasSubstr(stage_name(RenderStage(k))));
+  EXPECT_THAT(r.out, HasSubstr("whole render"));
+  EXPECT_THAT(r.out, HasSubstr("scalar"));
+  // Either instructions and IPC, or why there are none.
+  EXPECT_THAT(r.out, ::testing::AnyOf(HasSubstr("IPC"), HasSubstr("hardware counters: none")));
+}
+
+TEST_F(CliTest, ProfileBadOptionsExitTwo) {
+  EXPECT_EQ(run({"profile", "--isa", "sse9"}).exit_status, 2);
+  EXPECT_EQ(run({"profile", "--rounds", "0"}).exit_status, 2);
+  EXPECT_EQ(run({"profile", "--scene", "no-such-scene"}).exit_status, 2);
 }
 
 }  // namespace

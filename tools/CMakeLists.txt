@@ -7,7 +7,8 @@ find_package(PNG REQUIRED)
 add_library(raypack_tooling STATIC
   scenes/builtin_scenes.cpp
   scenes/scene_file.cpp
-  image/image_file.cpp)
+  image/image_file.cpp
+  profile/stage_profile.cpp)
 target_include_directories(raypack_tooling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(raypack_tooling PUBLIC raypack::raypack PRIVATE nlohmann_json::nlohmann_json PNG::PNG)
 target_compile_options(raypack_tooling PRIVATE -Wall -Wextra)
@@ -23,8 +24,8 @@ target_link_libraries(raypack_accuracy PUBLIC raypack_tooling raypack_reference_
 target_compile_options(raypack_accuracy PRIVATE -Wall -Wextra -ffp-contract=off)
 
 if(RAYPACK_BUILD_TOOLS)
-  add_executable(raypack_cli cli/main.cpp cli/render.cpp cli/info.cpp accuracy/accuracy_command.cpp)
+  add_executable(raypack_cli cli/main.cpp cli/render.cpp cli/info.cpp cli/profile.cpp accuracy/accuracy_command.cpp)
   set_target_properties(raypack_cli PROPERTIES OUTPUT_NAME raypack)
-  target_link_libraries(raypack_cli PRIVATE raypack_tooling raypack_accuracy)
+  target_link_libraries(raypack_cli PRIVATE raypack_tooling raypack_accuracy nlohmann_json::nlohmann_json)
   target_compile_options(raypack_cli PRIVATE -Wall -Wextra)
 endif()

@@ -4,7 +4,8 @@
 # internals, compiled with AVX flags) and the C layer are built hidden, and
 # a version script drops what remains outside the two APIs.
 set_target_properties(raypack PROPERTIES VISIBILITY_INLINES_HIDDEN ON)
-set_property(SOURCE src/isa/scalar.cpp src/isa/avx2.cpp src/isa/avx512.cpp src/c_api.cpp
+set_property(SOURCE src/isa/scalar.cpp src/isa/avx2.cpp src/isa/avx512.cpp src/isa/profile_scalar.cpp
+  src/isa/profile_avx2.cpp src/isa/profile_avx512.cpp src/c_api.cpp
   APPEND PROPERTY COMPILE_OPTIONS -fvisibility=hidden)
 
 # The linker keeps only the C API and namespace raypack in the dynamic symbol

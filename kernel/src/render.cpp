@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dispatch.hpp"
+#include "isa/profile_kernels.hpp"
 #include "render_settings.hpp"
 #include "scene.hpp"
 #include "workers.hpp"
@@ -86,10 +87,8 @@ void fill_shared_origin(const SceneView& s, const float origin[3], Method method
   *out = {fx, fy, fz, f2, k, precise};
 }
 
-}  // namespace detail
-
-Status render(const Scene& scene, const Camera& camera, const RenderOptions& options, float* rgb,
-              RenderStats* stats) {
+Status render_stages(const Scene& scene, const Camera& camera, const RenderOptions& options, RenderStage last,
+                     float* rgb, RenderStats* stats) {
   if (!scene.committed()) return {StatusCode::NotCommitted, "render: scene is not committed"};
   if (rgb == nullptr) return {StatusCode::InvalidArgument, "render: rgb is null"};
   detail::CameraFrame frame;
@@ -97,6 +96,9 @@ Status render(const Scene& scene, const Camera& camera, const RenderOptions& opt
   Isa isa;
   if (Status s = resolve_isa(options.isa, &isa); !s.ok()) return s;
   const detail::IsaKernels& k = detail::kernels(isa);
+  // The production kernel, or (profiling) the same kernel cut after `last`.
+  const detail::RenderTileFn render_tile =
+      last == RenderStage::Store ? k.render_tile : detail::profile_kernels(isa).cut[int(last)];
   if (int(options.accel) < 0 || int(options.accel) > int(Accel::Bvh))
     return {StatusCode::InvalidArgument, "render: options.accel " + std::to_string(int(options.accel)) + " is unknown"};
   const detail::SceneView view = detail::view_of(scene.data(), options.accel, isa, detail::Workload::Render);
@@ -144,7 +146,7 @@ Status render(const Scene& scene, const Camera& camera, const RenderOptions& opt
         const detail::TileRect tile{tx * detail::kTileSize, ty * detail::kTileSize,
                                     std::min(frame.width, (tx + 1) * detail::kTileSize),
                                     std::min(frame.height, (ty + 1) * detail::kTileSize)};
-        k.render_tile(view, frame, settings, tile, rgb, &local);
+        render_tile(view, frame, settings, tile, rgb, &local);
       }
     }
     shadow_rays[w] = local;
@@ -161,6 +163,13 @@ Status render(const Scene& scene, const Camera& camera, const RenderOptions& opt
     stats->isa = isa;
   }
   return {};
+}
+
+}  // namespace detail
+
+Status render(const Scene& scene, const Camera& camera, const RenderOptions& options, float* rgb,
+              RenderStats* stats) {
+  return detail::render_stages(scene, camera, options, RenderStage::Store, rgb, stats);
 }
 
 }  // namespace raypack

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "raypack/profile.hpp"
 #include "camera_rays.hpp"
 #include "accel.hpp"
 #include "shade.hpp"
@@ -33,13 +34,60 @@ inline void store_block(const Vec3<Lane>& color, const detail::CameraFrame& cam,
   }
 }
 
+/// Whether a tile kernel cut after `last` runs `stage` (raypack/profile.hpp).
+/// The production kernels are the RenderStage::Store instantiations, in
+/// which every such test is a constant true and every cut branch is gone:
+/// profiling costs them nothing.
+constexpr bool runs(RenderStage last, RenderStage stage) { return int(stage) <= int(last); }
+
+/// A cut kernel's one number a tile: what its stages computed, summed, so
+/// the compiler keeps them all.
+inline void keep_cut(const detail::CameraFrame& cam, const detail::TileRect& tile, float sum, float* rgb) {
+  rgb[(std::size_t(tile.y0) * cam.width + tile.x0) * 3] = sum;
+}
+
+/// A cut kernel's shading of a packet (Store is not cut): the render's own,
+/// or, cut after shading, the same without its occlusion rays. Returns the
+/// colours' sum.
+template <class Method, RenderStage kLast, class Lane>
+inline Lane cut_shade(const detail::SceneView& scene, const detail::RenderSettings& settings, const RayPacket<Lane>& ray,
+                      const Surface<Lane>& surface, const HitPacket<Lane>& hit, const TileCasters* casters,
+                      Lane& shadow_rays) {
+  detail::RenderSettings shading = settings;
+  if constexpr (!runs(kLast, RenderStage::OcclusionRays)) shading.shadows = false;
+  const Vec3<Lane> color = shade_surface<Method>(scene, shading, ray, surface, hit, casters, shadow_rays);
+  return (color.x + color.y) + color.z;
+}
+
+/// A cut kernel's work on a packet after its nearest hit, for the tiles
+/// shaded packet by packet (render_tile): its stages' results, summed.
+template <class Method, RenderStage kLast, class Lane>
+inline Lane cut_packet(const detail::SceneView& scene, const detail::RenderSettings& settings,
+                       const RayPacket<Lane>& ray, const HitPacket<Lane>& hit, Lane& shadow_rays) {
+  if constexpr (!runs(kLast, RenderStage::Surface)) {
+    return hit.t + hit.id;
+  } else {
+    const Surface<Lane> surface = surface_of<Method>(scene, settings, ray, hit);
+    if constexpr (!runs(kLast, RenderStage::Shading)) {
+      // The occlusion origins are only made (and set) for shadowed Lambert.
+      Lane sum(0.f);
+      if (any(surface.hit_mask)) sum = (surface.n.x + surface.n.y) + surface.n.z;
+      if (any(surface.hit_mask) && settings.shading == Shading::Lambert && settings.shadows)
+        sum = sum + (surface.origin.x + surface.origin.y) + surface.origin.z;
+      return sum;
+    } else {
+      return cut_shade<Method, kLast>(scene, settings, ray, surface, hit, nullptr, shadow_rays);
+    }
+  }
+}
+
 /// A brute-force tile with its list of spheres, Lambert-shaded with shadows,
 /// in two passes: every packet's nearest hit and surface first, then the
 /// spheres that can shadow the tile's lit points (shadow/tile_casters.hpp),
 /// then the lights, whose occlusion rays test only those spheres. The same
 /// rays and the same answers as shading each packet as it is traced. Not
 /// inlined: its arrays (about 17 KB) are on the stack only while it runs.
-template <class Method, class Lane>
+template <class Method, class Lane, RenderStage kLast = RenderStage::Store>
 __attribute__((noinline)) void render_tile_casting(const detail::SceneView& scene, const detail::CameraFrame& cam,
                                 const detail::RenderSettings& settings, const detail::TileRect& tile,
                                 const uint32_t* listed, uint32_t listed_count, float* rgb, uint64_t* shadow_rays) {
@@ -51,38 +99,66 @@ __attribute__((noinline)) void render_tile_casting(const detail::SceneView& scen
   HitPacket<Lane> hits[kPackets];
   Surface<Lane> surfaces[kPackets];
   OriginBox<Lane> boxes[TileCasters::kMaxLights];
+  Lane cut_sum(0.f);  // a cut kernel's (kLast < Store) record of its stages
   std::size_t p = 0;
   for (uint32_t y = tile.y0; y < tile.y1; y += Block::kRows) {
     for (uint32_t x = tile.x0; x < tile.x1; x += Block::kCols, ++p) {
       const RayPacket<Lane> ray = primary_rays(cam, offsets, x, y, tile.x1, tile.y1);
+      if constexpr (!runs(kLast, RenderStage::NearestHit)) {
+        cut_sum = cut_sum + (ray.dir.x + ray.dir.y) + (ray.dir.z + ray.tmax);
+        continue;
+      }
       hits[p] = no_hit(ray);
       trace_nearest_listed<Method>(scene, cam.spheres, listed, listed_count, ray, hits[p]);
+      if constexpr (!runs(kLast, RenderStage::Surface)) {
+        cut_sum = cut_sum + hits[p].t + hits[p].id;
+        continue;
+      }
       surfaces[p] = surface_of<Method>(scene, settings, ray, hits[p]);
       if (!any(surfaces[p].hit_mask)) continue;
+      if constexpr (!runs(kLast, RenderStage::ShadowCasters)) {
+        cut_sum = cut_sum + (surfaces[p].n.x + surfaces[p].origin.x) + (surfaces[p].origin.y + surfaces[p].origin.z);
+        continue;
+      }
       for (std::size_t l = 0; l < scene.light_count; ++l) {
         Lane cos_theta;
         boxes[l].grow(surfaces[p].origin, lit_lanes(scene, surfaces[p], l, cos_theta));
       }
     }
   }
+  if constexpr (!runs(kLast, RenderStage::ShadowCasters)) {
+    keep_cut(cam, tile, reduce_add(cut_sum), rgb);
+    return;
+  }
   TileCasters casters;
   const bool culled = tile_casters<Method>(scene, boxes, casters);
+  if constexpr (!runs(kLast, RenderStage::Shading)) {
+    keep_cut(cam, tile, float(culled ? casters.begin[scene.light_count] : 0u), rgb);
+    return;
+  }
   double shadow_count = 0.0;
   p = 0;
   for (uint32_t y = tile.y0; y < tile.y1; y += Block::kRows) {
     for (uint32_t x = tile.x0; x < tile.x1; x += Block::kCols, ++p) {
       const RayPacket<Lane> ray = primary_rays(cam, offsets, x, y, tile.x1, tile.y1);
       Lane packet_shadow_rays(0.f);
+      if constexpr (!runs(kLast, RenderStage::Store)) {
+        cut_sum = cut_sum + cut_shade<Method, kLast>(scene, settings, ray, surfaces[p], hits[p],
+                                                     culled ? &casters : nullptr, packet_shadow_rays);
+        shadow_count += reduce_add(packet_shadow_rays);
+        continue;
+      }
       const Vec3<Lane> color =
           shade_surface<Method>(scene, settings, ray, surfaces[p], hits[p], culled ? &casters : nullptr, packet_shadow_rays);
       shadow_count += reduce_add(packet_shadow_rays);
       store_block(color, cam, tile, x, y, rgb);
     }
   }
+  if constexpr (!runs(kLast, RenderStage::Store)) keep_cut(cam, tile, reduce_add(cut_sum), rgb);
   *shadow_rays += uint64_t(shadow_count);
 }
 
-template <class Method, class Lane>
+template <class Method, class Lane, RenderStage kLast = RenderStage::Store>
 inline void render_tile(const detail::SceneView& scene, const detail::CameraFrame& cam,
                         const detail::RenderSettings& settings, const detail::TileRect& tile,
                         float* rgb, uint64_t* shadow_rays) {
@@ -102,6 +178,7 @@ inline void render_tile(const detail::SceneView& scene, const detail::CameraFram
     if (culled && scene.sphere_count != 0) listed_count = tile_spheres<Lane>(scene, cam.spheres, planes, listed);
     if (own_scene) listed_count = uint32_t(tile_scene.count);
     if (listed_count == 0) {
+      if constexpr (!runs(kLast, RenderStage::Store)) return;  // the background is stored
       for (uint32_t y = tile.y0; y < tile.y1; ++y) {
         float* out = rgb + (std::size_t(y) * cam.width + tile.x0) * 3;
         for (uint32_t x = tile.x0; x < tile.x1; ++x, out += 3)
@@ -110,16 +187,25 @@ inline void render_tile(const detail::SceneView& scene, const detail::CameraFram
       return;
     }
   }
+  if constexpr (!runs(kLast, RenderStage::CameraRays)) {
+    keep_cut(cam, tile, float(listed_count), rgb);
+    return;
+  }
   if (culled && settings.shading == Shading::Lambert && settings.shadows && scene.light_count != 0 &&
       scene.light_count <= TileCasters::kMaxLights && tile.x1 - tile.x0 <= detail::kTileSize &&
       tile.y1 - tile.y0 <= detail::kTileSize) {
-    render_tile_casting<Method, Lane>(scene, cam, settings, tile, listed, listed_count, rgb, shadow_rays);
+    render_tile_casting<Method, Lane, kLast>(scene, cam, settings, tile, listed, listed_count, rgb, shadow_rays);
     return;
   }
+  Lane cut_sum(0.f);
   double shadow_count = 0.0;
   for (uint32_t y = tile.y0; y < tile.y1; y += Block::kRows) {
     for (uint32_t x = tile.x0; x < tile.x1; x += Block::kCols) {
       const RayPacket<Lane> ray = primary_rays(cam, offsets, x, y, tile.x1, tile.y1);
+      if constexpr (!runs(kLast, RenderStage::NearestHit)) {
+        cut_sum = cut_sum + (ray.dir.x + ray.dir.y) + (ray.dir.z + ray.tmax);
+        continue;
+      }
       HitPacket<Lane> hit = no_hit(ray);
       if (own_scene) {
         tile_scene_nearest<Method>(tile_scene, ray, hit);
@@ -129,11 +215,17 @@ inline void render_tile(const detail::SceneView& scene, const detail::CameraFram
         trace_nearest_camera<Method>(scene, cam.spheres, ray, hit);
       }
       Lane packet_shadow_rays(0.f);
+      if constexpr (!runs(kLast, RenderStage::Store)) {
+        cut_sum = cut_sum + cut_packet<Method, kLast>(scene, settings, ray, hit, packet_shadow_rays);
+        shadow_count += reduce_add(packet_shadow_rays);
+        continue;
+      }
       const Vec3<Lane> color = shade<Method>(scene, settings, ray, hit, packet_shadow_rays);
       shadow_count += reduce_add(packet_shadow_rays);
       store_block(color, cam, tile, x, y, rgb);
     }
   }
+  if constexpr (!runs(kLast, RenderStage::Store)) keep_cut(cam, tile, reduce_add(cut_sum), rgb);
   *shadow_rays += uint64_t(shadow_count);
 }
 

@@ -11,6 +11,7 @@ using Args = std::vector<std::string>;
 
 int run_render(const Args& args);
 int run_info(const Args& args);
+int run_profile(const Args& args);  // tools/cli/profile.cpp
 int run_accuracy(const Args& args);  // tools/accuracy/accuracy_command.cpp
 
 inline constexpr int kExitOk = 0;
