@@ -14,6 +14,7 @@ namespace raypack::bench {
 
 void register_raypack_families();
 void register_baseline_families();
+void register_profile_families();  // families_profile.cpp
 
 /// An entry that appears in the output as skipped with `why` (never dropped silently).
 void register_skipped(const std::string& name, const std::string& why);
