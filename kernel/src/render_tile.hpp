@@ -7,6 +7,7 @@
 #include "raypack/profile.hpp"
 #include "camera_rays.hpp"
 #include "accel.hpp"
+#include "block_store.hpp"
 #include "shade.hpp"
 #include "bvh/tile_scene.hpp"
 #include "tile_cull.hpp"
@@ -18,6 +19,9 @@ namespace raypack::RAYPACK_ISA {
 template <class Lane>
 inline void store_block(const Vec3<Lane>& color, const detail::CameraFrame& cam, const detail::TileRect& tile,
                         uint32_t x, uint32_t y, float* rgb) {
+  if constexpr (kWidth<Lane> > 1) {
+    if (store_block_vector(color, cam, tile, x, y, rgb)) return;  // full blocks (block_store.hpp)
+  }
   using Block = PacketBlock<Lane>;
   alignas(64) float r[kWidth<Lane>], g[kWidth<Lane>], b[kWidth<Lane>];
   store(color.x, r), store(color.y, g), store(color.z, b);
