@@ -90,7 +90,8 @@ inline Lane cut_packet(const detail::SceneView& scene, const detail::RenderSetti
 /// spheres that can shadow the tile's lit points (shadow/tile_casters.hpp),
 /// then the lights, whose occlusion rays test only those spheres. The same
 /// rays and the same answers as shading each packet as it is traced. Not
-/// inlined: its arrays (about 17 KB) are on the stack only while it runs.
+/// inlined: its arrays (about 26 KB at 16 lanes) are on the stack only while
+/// it runs.
 template <class Method, class Lane, RenderStage kLast = RenderStage::Store>
 __attribute__((noinline)) void render_tile_casting(const detail::SceneView& scene, const detail::CameraFrame& cam,
                                 const detail::RenderSettings& settings, const detail::TileRect& tile,
@@ -100,34 +101,43 @@ __attribute__((noinline)) void render_tile_casting(const detail::SceneView& scen
                 "a tile is a whole number of packet blocks");
   constexpr std::size_t kPackets = (detail::kTileSize / Block::kRows) * (detail::kTileSize / Block::kCols);
   const BlockOffsets<Lane> offsets;
+  // Pass 1 runs stage by stage across the tile's packets (all camera rays,
+  // then all nearest hits, then all surfaces): each stage's square roots and
+  // divisions then come from independent packets, so one packet's chain
+  // overlaps the next one's instead of waiting for it.
+  RayPacket<Lane> rays[kPackets];
   HitPacket<Lane> hits[kPackets];
   Surface<Lane> surfaces[kPackets];
   OriginBox<Lane> boxes[TileCasters::kMaxLights];
   Lane cut_sum(0.f);  // a cut kernel's (kLast < Store) record of its stages
-  std::size_t p = 0;
-  for (uint32_t y = tile.y0; y < tile.y1; y += Block::kRows) {
-    for (uint32_t x = tile.x0; x < tile.x1; x += Block::kCols, ++p) {
-      const RayPacket<Lane> ray = primary_rays(cam, offsets, x, y, tile.x1, tile.y1);
-      if constexpr (!runs(kLast, RenderStage::NearestHit)) {
-        cut_sum = cut_sum + (ray.dir.x + ray.dir.y) + (ray.dir.z + ray.tmax);
-        continue;
-      }
-      hits[p] = no_hit(ray);
-      trace_nearest_listed<Method>(scene, cam.spheres, listed, listed_count, ray, hits[p]);
-      if constexpr (!runs(kLast, RenderStage::Surface)) {
-        cut_sum = cut_sum + hits[p].t + hits[p].id;
-        continue;
-      }
-      surfaces[p] = surface_of<Method>(scene, settings, ray, hits[p]);
-      if (!any(surfaces[p].hit_mask)) continue;
-      if constexpr (!runs(kLast, RenderStage::ShadowCasters)) {
-        cut_sum = cut_sum + (surfaces[p].n.x + surfaces[p].origin.x) + (surfaces[p].origin.y + surfaces[p].origin.z);
-        continue;
-      }
-      for (std::size_t l = 0; l < scene.light_count; ++l) {
-        Lane cos_theta;
-        boxes[l].grow(surfaces[p].origin, lit_lanes(scene, surfaces[p], l, cos_theta));
-      }
+  std::size_t packets = 0;
+  for (uint32_t y = tile.y0; y < tile.y1; y += Block::kRows)
+    for (uint32_t x = tile.x0; x < tile.x1; x += Block::kCols) rays[packets++] = primary_rays(cam, offsets, x, y, tile.x1, tile.y1);
+  if constexpr (!runs(kLast, RenderStage::NearestHit)) {
+    for (std::size_t p = 0; p < packets; ++p)
+      cut_sum = cut_sum + (rays[p].dir.x + rays[p].dir.y) + (rays[p].dir.z + rays[p].tmax);
+    keep_cut(cam, tile, reduce_add(cut_sum), rgb);
+    return;
+  }
+  for (std::size_t p = 0; p < packets; ++p) {
+    hits[p] = no_hit(rays[p]);
+    trace_nearest_listed<Method>(scene, cam.spheres, listed, listed_count, rays[p], hits[p]);
+  }
+  if constexpr (!runs(kLast, RenderStage::Surface)) {
+    for (std::size_t p = 0; p < packets; ++p) cut_sum = cut_sum + hits[p].t + hits[p].id;
+    keep_cut(cam, tile, reduce_add(cut_sum), rgb);
+    return;
+  }
+  for (std::size_t p = 0; p < packets; ++p) {
+    surfaces[p] = surface_of<Method>(scene, settings, rays[p], hits[p]);
+    if (!any(surfaces[p].hit_mask)) continue;
+    if constexpr (!runs(kLast, RenderStage::ShadowCasters)) {
+      cut_sum = cut_sum + (surfaces[p].n.x + surfaces[p].origin.x) + (surfaces[p].origin.y + surfaces[p].origin.z);
+      continue;
+    }
+    for (std::size_t l = 0; l < scene.light_count; ++l) {
+      Lane cos_theta;
+      boxes[l].grow(surfaces[p].origin, lit_lanes(scene, surfaces[p], l, cos_theta));
     }
   }
   if constexpr (!runs(kLast, RenderStage::ShadowCasters)) {
@@ -141,10 +151,10 @@ __attribute__((noinline)) void render_tile_casting(const detail::SceneView& scen
     return;
   }
   double shadow_count = 0.0;
-  p = 0;
+  std::size_t p = 0;
   for (uint32_t y = tile.y0; y < tile.y1; y += Block::kRows) {
     for (uint32_t x = tile.x0; x < tile.x1; x += Block::kCols, ++p) {
-      const RayPacket<Lane> ray = primary_rays(cam, offsets, x, y, tile.x1, tile.y1);
+      const RayPacket<Lane>& ray = rays[p];
       Lane packet_shadow_rays(0.f);
       if constexpr (!runs(kLast, RenderStage::Store)) {
         cut_sum = cut_sum + cut_shade<Method, kLast>(scene, settings, ray, surfaces[p], hits[p],
