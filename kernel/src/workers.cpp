@@ -1,5 +1,9 @@
-// The worker pool: threads that wait between calls (spinning briefly first,
-// so back-to-back frames find them awake), one job at a time.
+// The worker pool: threads that wait between calls, one job at a time. On
+// both sides of a job nobody sleeps on the critical path: a worker spins a
+// while after every job or wake-up before it sleeps, and the caller spins
+// while the last workers finish; a sleeping thread on an idle vCPU is woken
+// by an interrupt through the hypervisor, which can cost a short frame more
+// than a second thread saves.
 #include "workers.hpp"
 
 #include <algorithm>
@@ -18,13 +22,42 @@
 namespace raypack::detail {
 namespace {
 
-/// How long a worker that has just run a job spins before it sleeps on the
-/// condition variable (one woken without a job to take sleeps again at once).
-constexpr auto kSpin = std::chrono::microseconds(200);
+/// How long a worker spins after a job, or after a wake-up that found none,
+/// before it sleeps on the condition variable: frames rendered back to back
+/// (an interactive view, a benchmark loop) come within it and find the
+/// worker awake. Long beside a wake-up through the hypervisor, short beside
+/// the CPU time a frame takes.
+constexpr auto kSpin = std::chrono::milliseconds(2);
+
+/// How long the caller spins for its workers' last runs before it sleeps:
+/// longer than a run normally takes, so it sleeps only when a worker was
+/// descheduled.
+constexpr auto kCallerSpin = std::chrono::milliseconds(5);
 
 /// Set on a thread while it runs a job's work, so a nested call never waits
 /// on the pool it is part of (it starts threads of its own instead).
 thread_local bool t_in_job = false;
+
+/// How long a spin uses only pause instructions before it yields the CPU
+/// between looks: long enough for a worker on its own core to see a new
+/// job at once; after that, yielding lets a thread that waits for this CPU
+/// (on a loaded machine, perhaps the very worker being waited for) run.
+constexpr auto kPauseSpin = std::chrono::microseconds(50);
+
+/// Spins until done() or `limit` has passed; true if done().
+template <class Done>
+bool spin_until(Done done, std::chrono::steady_clock::duration limit) {
+  const auto start = std::chrono::steady_clock::now();
+  for (;;) {
+    for (int i = 0; i < 16; ++i) {
+      if (done()) return true;
+      _mm_pause();
+    }
+    const auto spent = std::chrono::steady_clock::now() - start;
+    if (spent >= limit) return done();
+    if (spent >= kPauseSpin) std::this_thread::yield();
+  }
+}
 
 class Pool {
  public:
@@ -36,18 +69,30 @@ class Pool {
     std::unique_lock<std::mutex> busy(busy_, std::try_to_lock);
     if (!busy.owns_lock()) return false;
     grow(threads - 1);
+    bool sleepers;
     {
       const std::lock_guard<std::mutex> lock(m_);
       job_ = &work;
       slots_ = std::min(threads, started_ + 1);
       next_slot_ = 1;
+      sleepers = sleeping_ != 0;
       generation_.fetch_add(1, std::memory_order_release);
     }
-    wake_.notify_all();
+    // Spinning workers see the generation change; only sleeping ones need
+    // the (system) call.
+    if (sleepers) wake_.notify_all();
     work(0);
-    std::unique_lock<std::mutex> lock(m_);
-    slots_ = next_slot_;  // no worker joins from now on
-    done_.wait(lock, [&] { return running_ == 0; });
+    {
+      const std::lock_guard<std::mutex> lock(m_);
+      slots_ = next_slot_;  // no worker joins from now on
+    }
+    if (!spin_until([&] { return running_.load(std::memory_order_acquire) == 0; }, kCallerSpin)) {
+      std::unique_lock<std::mutex> lock(m_);
+      caller_waits_ = true;
+      done_.wait(lock, [&] { return running_.load(std::memory_order_relaxed) == 0; });
+      caller_waits_ = false;
+    }
+    const std::lock_guard<std::mutex> lock(m_);
     job_ = nullptr;
     return true;
   }
@@ -66,28 +111,24 @@ class Pool {
   void loop() {
     t_in_job = true;  // everything this thread runs is some job's work
     uint64_t seen = generation_.load(std::memory_order_acquire);
-    bool worked = false;
     for (;;) {
-      // After a job, spin a little: the next frame usually comes within
-      // microseconds. A thread that found no slot goes straight to sleep.
-      if (worked) {
-        const auto until = std::chrono::steady_clock::now() + kSpin;
-        while (generation_.load(std::memory_order_acquire) == seen && std::chrono::steady_clock::now() < until)
-          for (int i = 0; i < 64; ++i) _mm_pause();
-      }
+      // Spin a little first: the next frame usually comes within it.
+      spin_until([&] { return generation_.load(std::memory_order_acquire) != seen; }, kSpin);
       std::unique_lock<std::mutex> lock(m_);
+      ++sleeping_;
       wake_.wait(lock, [&] { return generation_.load(std::memory_order_relaxed) != seen; });
+      --sleeping_;
       seen = generation_.load(std::memory_order_relaxed);
-      worked = false;
       if (job_ == nullptr || next_slot_ >= slots_) continue;
       const unsigned w = next_slot_++;
-      ++running_;
+      running_.fetch_add(1, std::memory_order_relaxed);
       const std::function<void(unsigned)>* job = job_;
       lock.unlock();
       (*job)(w);
-      worked = true;
       lock.lock();
-      if (--running_ == 0) done_.notify_one();
+      // The caller spins on running_ (release: the job's writes are seen) and
+      // sleeps on done_ only once it has said so.
+      if (running_.fetch_sub(1, std::memory_order_release) == 1 && caller_waits_) done_.notify_one();
     }
   }
 
@@ -96,8 +137,11 @@ class Pool {
   std::mutex m_;
   std::condition_variable wake_, done_;
   std::atomic<uint64_t> generation_{0};
+  std::atomic<unsigned> running_{0};  ///< workers inside the job (changed under m_)
   const std::function<void(unsigned)>* job_ = nullptr;
-  unsigned slots_ = 0, next_slot_ = 0, running_ = 0;
+  unsigned slots_ = 0, next_slot_ = 0;
+  unsigned sleeping_ = 0;     ///< workers asleep on wake_
+  bool caller_waits_ = false;  ///< the caller sleeps on done_
   unsigned started_ = 0;  ///< threads started (only run() grows it, holding busy_)
 };
 
