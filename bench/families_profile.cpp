@@ -6,6 +6,7 @@
 // (<stage>_tsc), and the uncut render's (total_ns, total_tsc). SIMD over
 // scalar per stage is the ratio of two entries' counters
 // (tools/charts/profile_chart.py).
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,11 @@ void bm_profile(benchmark::State& state, std::string scene_name, Isa isa) {
 }  // namespace
 
 void register_profile_families() {
+  // Timings here are only as good as the machine is quiet: the load average
+  // at the start goes into the JSON beside them.
+  std::ifstream loadavg("/proc/loadavg");
+  std::string one, five, fifteen;
+  if (loadavg >> one >> five >> fifteen) benchmark::AddCustomContext("load_average", one + " " + five + " " + fifteen);
   // The default scene in the short suite; scenes of a few sizes in the full one.
   const std::vector<std::string> scenes = suite().size == SuiteSize::Short
                                               ? std::vector<std::string>{"default"}

@@ -10,8 +10,13 @@ entries with <stage>_ns and <stage>_tsc counters) or `raypack profile --json`.
                       share of the time (TSC ticks per 16 rays written on it);
                       right: SIMD over scalar per stage and for the whole render
 
-usage: tools/charts/profile_chart.py RESULTS.json [OUTPUT_DIR] [--scene NAME] [--no-chart]
+usage: tools/charts/profile_chart.py RESULTS.json [OUTPUT_DIR] [--scene NAME] [--commit HASH] [--no-chart]
        (OUTPUT_DIR defaults to the directory of RESULTS.json; scene default: default)
+
+With the SIMD paths it also prints the cycle budget of 16 rays: each stage's
+TSC ticks per 16 rays against the share of the target rate (TARGETS: 400
+primary Mrays/s a core on AVX-512, 250 on AVX2) the stage would get if every
+stage shrank alike.
 """
 import json
 import os
@@ -28,6 +33,8 @@ STAGES = [
     ("store", "framebuffer store"),
 ]
 ISAS = ["scalar", "avx2", "avx512"]
+# Primary Mrays/s a core the renders are to reach (issue 18).
+TARGETS = {"avx512": 400.0, "avx2": 250.0}
 
 
 def from_bench(data, scene):
@@ -88,6 +95,26 @@ def markdown(profiles, source):
     row("**whole render**", lambda i: profiles[i]["total"])
     mrays = ", ".join(f"{i} {1e3 / profiles[i]['total'][0]:.0f}" for i in isas)
     lines += ["", f"Primary Mrays/s, one core: {mrays}."]
+    return "\n".join(lines)
+
+
+def budget(profiles, tsc_ghz):
+    """Per stage: TSC ticks per 16 rays now, and that stage's share of the target's ticks."""
+    isas = [i for i in ("avx512", "avx2") if i in profiles]
+    if not isas:
+        return ""
+    lines = ["| stage | " + " | ".join(f"{i} TSC/16 rays now | {i} at {TARGETS[i]:.0f} Mrays/s" for i in isas) + " |",
+             "|" + "---|" * (1 + 2 * len(isas))]
+    targets = {i: 16.0 / (TARGETS[i] * 1e6) * tsc_ghz * 1e9 for i in isas}
+    totals = {i: 16 * profiles[i]["total"][1] for i in isas}
+    for key, name in STAGES + [("total", "**whole render**")]:
+        cells = [name]
+        for i in isas:
+            now = 16 * (profiles[i]["total"][1] if key == "total" else profiles[i]["stages"][key][1])
+            cells += [f"{now:.0f}", f"{now * targets[i] / totals[i]:.0f}"]
+        lines.append("| " + " | ".join(cells) + " |")
+    factors = ", ".join(f"{i} {totals[i] / targets[i]:.2f}x" for i in isas)
+    lines += ["", f"TSC rate {tsc_ghz:.3f} GHz; the targets need every stage faster by {factors}."]
     return "\n".join(lines)
 
 
@@ -155,20 +182,34 @@ def main(argv):
     out_dir = args[1] if len(args) > 1 else os.path.dirname(os.path.abspath(path))
     with open(path) as f:
         data = json.load(f)
+    commit = argv[argv.index("--commit") + 1] if "--commit" in argv else None
+    if commit:
+        args = [a for a in args if a != commit]
     if "benchmarks" in data:
         profiles = from_bench(data, scene)
         ctx = data.get("context", {})
+        load = ctx.get("load_average")
         source = (f"raypack_bench profile family, scene {scene}, one thread, medians; "
-                  f"{ctx.get('cpu_model', '?')}, raypack {ctx.get('raypack_version', '?')}, {ctx.get('date', '?')}")
+                  f"{ctx.get('cpu_model', '?')}, raypack {ctx.get('raypack_version', '?')}, {ctx.get('date', '?')}"
+                  + (f", load average {load}" if load else ""))
+        tsc = next((b.get("tsc_ghz") for b in data["benchmarks"] if "tsc_ghz" in b), None)
     else:
         profiles = from_profile(data)
         scene = data.get("scene", scene)
         source = (f"raypack profile, scene {scene}, {data.get('threads')} thread(s), median of "
                   f"{data.get('rounds')} rounds; {data.get('cpu', '?')}, raypack {data.get('raypack_version', '?')}")
+        tsc = data.get("tsc_ghz")
+    if commit:
+        source += f", commit {commit}"
     if not profiles:
         print(f"{path}: no profile entries for scene {scene}", file=sys.stderr)
         return 1
     print(markdown(profiles, source))
+    if tsc:
+        table = budget(profiles, tsc)
+        if table:
+            print("\nCycle budget of 16 rays (TSC ticks):\n")
+            print(table)
     if "--no-chart" not in argv:
         chart(profiles, source, os.path.join(out_dir, "profile_stages.png"))
     return 0
