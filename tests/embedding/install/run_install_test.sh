@@ -52,13 +52,15 @@ ls "$prefix/$libdir"/libraypack.* > /dev/null || fail "no libraypack in $prefix/
 leaks=$(grep -rniE 'xsimd|xtl' "$prefix/$libdir/cmake/raypack" "$prefix/$libdir/pkgconfig/raypack.pc" | grep -vE '^[^:]*:[0-9]+: *#' || true)
 [ -z "$leaks" ] || fail "the installed package refers to xsimd or xtl: $leaks"
 if [ -e "$prefix/$libdir/libraypack.so" ]; then
-  readelf -d "$prefix/$libdir/libraypack.so" | grep -q 'SONAME.*libraypack\.so\.0\.1' || fail "SONAME is not libraypack.so.0.1"
+  # grep reads all its input (no -q): with pipefail, a grep that quits at
+  # the first match kills the writer with SIGPIPE and the check fails.
+  readelf -d "$prefix/$libdir/libraypack.so" | grep 'SONAME.*libraypack\.so\.0\.1' > /dev/null || fail "SONAME is not libraypack.so.0.1"
   # Only the C API and namespace raypack are exported.
   stray=$(nm -D --defined-only -C "$prefix/$libdir/libraypack.so" | awk '{$1=""; $2=""; sub(/^  /, ""); print}' |
           grep -vE '^(rp_|raypack::)' || true)
   [ -z "$stray" ] || fail "libraypack.so exports symbols outside the APIs: $stray"
   for f in rp_scene_new rp_intersect rp_render rp_last_error; do
-    nm -D --defined-only "$prefix/$libdir/libraypack.so" | grep -qw "$f" || fail "libraypack.so does not export $f"
+    nm -D --defined-only "$prefix/$libdir/libraypack.so" | grep -w "$f" > /dev/null || fail "libraypack.so does not export $f"
   done
 fi
 
