@@ -6,6 +6,7 @@ thread and all cores; then the issue's targets, measured. Standard library only.
 usage: tools/bench_table.py RESULTS.json
 """
 import json
+import os
 import sys
 from collections import defaultdict
 
@@ -48,6 +49,8 @@ def load(path):
         if len(parts) < 5 or not parts[4].startswith("threads:"):
             continue
         family, impl, variant, scene = parts[:4]
+        if family == "profile":  # stage counters, not rays per second: print_profile reads them
+            continue
         threads = int(parts[4].split(":")[1])
         name = "/".join(parts[:5])
         if b.get("error_occurred"):
@@ -184,6 +187,31 @@ def print_targets(results, out=sys.stdout):
                  ratio(rate(got[1]) if got else None, rate(one)), 1.9)
 
 
+def print_profile(path, out=sys.stdout):
+    """The profile family's stage table (tools/charts/profile_chart.py): ns and TSC ticks per
+    ray per stage and SIMD over scalar per stage, for each profiled scene."""
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "charts"))
+    import profile_chart  # noqa: E402  (standard library only until it draws)
+
+    with open(path) as f:
+        data = json.load(f)
+    scenes = sorted({b.get("run_name", b["name"]).split("/")[3] for b in data.get("benchmarks", [])
+                     if b.get("run_name", b["name"]).startswith("profile/") and not b.get("error_occurred")},
+                    key=scene_key)
+    for scene in scenes:
+        profiles = profile_chart.from_bench(data, scene)
+        if profiles:
+            print(f"\n== render stage by stage (profile family), {scene}, one thread", file=out)
+            print(profile_chart.markdown(profiles, "raypack_bench profile family, medians"), file=out)
+        if scene == "default":
+            for isa, target in (("avx512", 400.0), ("avx2", 250.0)):
+                if isa in profiles:
+                    got = 1e3 / profiles[isa]["total"][0]
+                    verdict = "met" if got >= target else "NOT met"
+                    print(f"  default scene, primary Mrays/s per core, {isa} (issue 18): {got:.1f}"
+                          f"  target >= {target:.0f}  {verdict}", file=out)
+
+
 def main(argv):
     if len(argv) != 2:
         print(__doc__.strip(), file=sys.stderr)
@@ -200,6 +228,7 @@ def main(argv):
     print_tables(results)
     print_build(results)
     print_targets(results)
+    print_profile(argv[1])
     if skipped:
         print("\n== skipped (not run, with the reason)")
         for name, why in skipped:
