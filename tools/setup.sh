@@ -7,6 +7,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libbenchmark-tools libembree-dev
   qemu-user python3-matplotlib python3-scipy
   clang libclang-rt-14-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-venv python3-setuptools python3-wheel
 )
 missing=()
 for p in "${packages[@]}"; do
