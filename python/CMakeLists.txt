@@ -12,7 +12,8 @@ endif()
 find_package(pybind11 2.6 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 
-pybind11_add_module(raypack_python MODULE
+# NO_EXTRAS: no LTO or stripping; the kernel is a separate library anyway.
+pybind11_add_module(raypack_python MODULE NO_EXTRAS
   src/module.cpp
   src/arrays.cpp
   src/errors.cpp
@@ -47,4 +48,11 @@ if(RAYPACK_BUILD_TESTS)
   endif()
   set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "${_env}"
     RUN_SERIAL ON TIMEOUT 600 LABELS python)
+endif()
+
+# The C++ side of the binding's overhead benchmark (bench/python/overhead.py).
+if(RAYPACK_BUILD_BENCH)
+  add_executable(raypack_stream_baseline ${PROJECT_SOURCE_DIR}/bench/python/stream_baseline.cpp)
+  target_link_libraries(raypack_stream_baseline PRIVATE raypack::raypack Threads::Threads)
+  target_compile_options(raypack_stream_baseline PRIVATE -Wall -Wextra)
 endif()

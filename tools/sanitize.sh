@@ -6,6 +6,8 @@
 #   SANITIZE_BUILD_DIR=DIR tools/sanitize.sh
 #   SANITIZE_JOBS=N                build and test parallelism (default 2)
 #
+# The Python module is left out: an ASan-built extension cannot load into
+# Debian's uninstrumented interpreter (the normal build tests it).
 # The qemu tests are left out: they run emulated binaries (the sanitizer
 # runtime under qemu-user is slow and its shadow-memory mappings are not what
 # the emulator expects); they are covered by the normal build.
@@ -24,7 +26,7 @@ flags="-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=al
 cmake -S "$root" -B "$build" \
   -DCMAKE_CXX_COMPILER=g++ -DCMAKE_C_COMPILER=gcc \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DRAYPACK_BUILD_BENCH=OFF -DRAYPACK_ISA_OPT=-O1 \
+  -DRAYPACK_BUILD_BENCH=OFF -DRAYPACK_BUILD_PYTHON=OFF -DRAYPACK_ISA_OPT=-O1 \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined,float-cast-overflow" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined,float-cast-overflow"

@@ -5,6 +5,18 @@
 #include <cstring>
 
 namespace raypack::python {
+namespace {
+
+void deinterleave(const float* __restrict xyz, std::size_t n, float* __restrict x, float* __restrict y,
+                  float* __restrict z) {
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = xyz[3 * i];
+    y[i] = xyz[3 * i + 1];
+    z[i] = xyz[3 * i + 2];
+  }
+}
+
+}  // namespace
 
 std::string shape_text(const py::array& a) {
   std::string s = "(";
@@ -53,13 +65,9 @@ void Vec3Array::columns(std::size_t begin, std::size_t n, float* scratch, const 
   float* z = scratch + 2 * n;
   const char* row = data_ + ptrdiff_t(begin) * stride_row_;
   if (stride_col_ == ptrdiff_t(sizeof(float)) && stride_row_ == ptrdiff_t(3 * sizeof(float))) {
-    // Packed AoS (the C-contiguous case): one tight transposing loop.
-    const float* p = reinterpret_cast<const float*>(row);
-    for (std::size_t i = 0; i < n; ++i) {
-      x[i] = p[3 * i];
-      y[i] = p[3 * i + 1];
-      z[i] = p[3 * i + 2];
-    }
+    // Packed AoS (the C-contiguous case): one transposing loop the compiler
+    // vectorises (the scratch never overlaps the caller's array).
+    deinterleave(reinterpret_cast<const float*>(row), n, x, y, z);
   } else {
     for (std::size_t i = 0; i < n; ++i, row += stride_row_) {
       std::memcpy(&x[i], row, sizeof(float));

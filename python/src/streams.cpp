@@ -62,6 +62,18 @@ struct Scratch {
   }
 };
 
+/// The normals in the caller's (M, 3) layout; NaN where nothing was hit.
+void interleave_normals(const float* __restrict x, const float* __restrict y, const float* __restrict z,
+                        const int32_t* __restrict sphere, std::size_t n, float* __restrict xyz) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool hit = sphere[i] >= 0;
+    xyz[3 * i] = hit ? x[i] : nan;
+    xyz[3 * i + 1] = hit ? y[i] : nan;
+    xyz[3 * i + 2] = hit ? z[i] : nan;
+  }
+}
+
 [[noreturn]] void throw_chunk_failure(const ChunkFailure& f) {
   Status s = f.status;
   if (s.code == StatusCode::InvalidArgument) s.message = stream_message(s.message, f.begin);
@@ -104,16 +116,7 @@ py::dict intersect(const SceneHandle& scene, const py::handle& origins, const py
       Status st = raypack::intersect(*s, options.isa, options.method, options.accel, n, stream,
                                      HitStream{t_out + b, sphere_out + b, nx, ny, nz});
       if (!st.ok()) return st;
-      // The normals in the caller's (M, 3) layout; NaN where nothing was hit.
-      const float nan = std::numeric_limits<float>::quiet_NaN();
-      float* out = normal_out + 3 * b;
-      const int32_t* id = sphere_out + b;
-      for (std::size_t i = 0; i < n; ++i) {
-        const bool hit = id[i] >= 0;
-        out[3 * i] = hit ? nx[i] : nan;
-        out[3 * i + 1] = hit ? ny[i] : nan;
-        out[3 * i + 2] = hit ? nz[i] : nan;
-      }
+      interleave_normals(nx, ny, nz, sphere_out + b, n, normal_out + 3 * b);
       return st;
     });
   });

@@ -116,3 +116,30 @@ def test_two_python_threads_trace_one_scene_at_once(busy_scene):
         # time says nothing; test_python_runs_while_a_thread_traces still holds.
         pytest.skip(f"machine busy (load {load:.1f} on {os.cpu_count()} cores); together/sequential: {ratios}")
     raise AssertionError(f"together / one after the other: {ratios}")
+
+
+def test_releasing_a_scene_while_threads_trace_it():
+    # release() waits for the calls tracing the scene; a call that starts
+    # after it raises NotCommittedError. Either way nothing crashes.
+    origins, directions = random_rays(200000, seed=25)
+    for _ in range(3):
+        scene = make_scene(*random_spheres(2000, seed=26))
+        outcomes = []
+
+        def trace():
+            try:
+                hits = scene.intersect(origins, directions, threads=1)
+                outcomes.append(int((hits["sphere"] >= 0).sum()))
+            except raypack.NotCommittedError as e:
+                outcomes.append(str(e))
+
+        threads = [threading.Thread(target=trace) for _ in range(3)]
+        for t in threads:
+            t.start()
+        scene.release()
+        for t in threads:
+            t.join()
+        assert len(outcomes) == 3
+        counts = {o for o in outcomes if isinstance(o, int)}
+        assert len(counts) <= 1 and all(o == "the scene has been released" for o in outcomes if isinstance(o, str))
+        assert scene.released
