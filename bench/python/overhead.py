@@ -88,11 +88,13 @@ def main():
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--sizes", default="100000,1000000")
     p.add_argument("--threads", default=f"1,{os.cpu_count()}")
+    p.add_argument("--scenes", default="random-4096,default")
     p.add_argument("--json", help="write the rows here as JSON")
     args = p.parse_args()
 
     scenes = [("random-4096", *random_spheres(4096, seed=1), (-2, -2, -2), (2, 2, 2)),
               ("default", *default_spheres(), (-3, 0, -1.5), (3, 2, 2.5))]
+    scenes = [s for s in scenes if s[0] in args.scenes.split(",")]
     rows = []
     print(f"raypack {raypack.__version__}, {raypack.best_isa()}, {os.cpu_count()} cores; "
           f"medians of {args.rounds} x {args.repeats} calls, C++ and Python interleaved")
