@@ -27,6 +27,9 @@ void accuracy_usage(FILE* out) {
                "  --method M      stable|naive|geometric|precise|all, comma-separated (default all)\n"
                "  --isa I         scalar|avx2|avx512|all, comma-separated (default all the CPU supports)\n"
                "  --case TEXT     only cases whose name contains TEXT (repeatable)\n"
+               "  --directions D  unit|given|scaled|all, comma-separated (default all): how the\n"
+               "                  rays' directions reach the kernel (float length exactly 1; the\n"
+               "                  float rounding of the unit vector; that times 10^U(-3, 3))\n"
                "  --list          list the cases and exit\n"
                "  --json FILE     also write the full report as JSON\n"
                "  --quiet         no progress on stderr\n"
@@ -65,6 +68,7 @@ int run_accuracy(const Args& args) {
   std::vector<Method> methods;
   std::vector<Isa> isas;
   std::vector<std::string> filters;
+  std::vector<accuracy::Directions> styles;
   std::string json_path;
   bool quiet = false, list = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -112,6 +116,16 @@ int run_accuracy(const Args& args) {
     } else if (a == "--case") {
       if (!value(&v) || v.empty()) return bad("--case needs a text");
       filters.push_back(v);
+    } else if (a == "--directions") {
+      if (!value(&v)) return bad("--directions needs a value");
+      for (const std::string& name : split(v)) {
+        bool known = false;
+        for (accuracy::Directions d :
+             {accuracy::Directions::Unit, accuracy::Directions::Given, accuracy::Directions::Scaled}) {
+          if (name == "all" || name == accuracy::directions_name(d)) styles.push_back(d), known = true;
+        }
+        if (!known) return bad("--directions: unknown style '" + name + "' (unit|given|scaled|all)");
+      }
     } else if (a == "--json") {
       if (!value(&v) || v.empty()) return bad("--json needs a file name");
       json_path = v;
@@ -140,12 +154,15 @@ int run_accuracy(const Args& args) {
   for (accuracy::AccuracyCase& c : accuracy::build_suite(std::size_t(rays), seed)) {
     bool keep = filters.empty();
     for (const std::string& f : filters) keep = keep || c.name.find(f) != std::string::npos;
+    bool style = styles.empty();
+    for (accuracy::Directions d : styles) style = style || c.directions == d;
+    keep = keep && style;
     if (keep) suite.push_back(std::move(c));
   }
   if (suite.empty()) return bad("no case matches --case");
   if (list) {
     for (const accuracy::AccuracyCase& c : suite)
-      std::printf("%-26s %-10s spheres %zu  distance/radius %g%s\n", c.name.c_str(), c.group.c_str(),
+      std::printf("%-34s %-10s spheres %zu  distance/radius %g%s\n", c.name.c_str(), c.group.c_str(),
                   c.spheres.size(), c.distance_ratio, c.near_surface ? "  (origins near the surface)" : "");
     return kExitOk;
   }
@@ -154,12 +171,12 @@ int run_accuracy(const Args& args) {
   const std::size_t total = suite.size() * methods.size() * isas.size();
   for (std::size_t ci = 0; ci < suite.size(); ++ci) {
     const accuracy::AccuracyCase& c = suite[ci];
-    if (!quiet) std::fprintf(stderr, "\r  [%zu/%zu] %-26s reference...        ", results.size(), total, c.name.c_str());
+    if (!quiet) std::fprintf(stderr, "\r  [%zu/%zu] %-34s reference...        ", results.size(), total, c.name.c_str());
     const accuracy::CaseReference ref = accuracy::reference_for(c);
     for (Method m : methods) {
       for (Isa isa : isas) {
         if (!quiet)
-          std::fprintf(stderr, "\r  [%zu/%zu] %-26s %-9s %-7s", results.size() + 1, total, c.name.c_str(),
+          std::fprintf(stderr, "\r  [%zu/%zu] %-34s %-9s %-7s", results.size() + 1, total, c.name.c_str(),
                        method_name(m), isa_name(isa));
         accuracy::CaseResult r;
         std::string error;

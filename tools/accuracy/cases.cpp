@@ -39,6 +39,15 @@ void float_unit(V3 v, float* d) {
   }
 }
 
+// The directions style of the suite being built, and the generator of the
+// scaled style's lengths (apart from the geometry's, so every style gets the
+// same origins, spheres and aim points).
+struct DirectionStyle {
+  Directions mode = Directions::Unit;
+  tools::SplitMix64 lengths{0};
+};
+DirectionStyle g_style;
+
 struct Rng {
   tools::SplitMix64 mix;
   double uniform() { return double(mix.next() >> 11) * 0x1p-53; }
@@ -75,10 +84,27 @@ AccuracyCase make_case(const std::string& name, const std::string& group, V3 lig
   return c;
 }
 
+// The direction towards `v` in the suite's style.
+void style_direction(V3 v, float* d) {
+  switch (g_style.mode) {
+    case Directions::Unit:
+      float_unit(v, d);
+      break;
+    case Directions::Given:
+      put(unit(v), d);
+      break;
+    case Directions::Scaled: {
+      const double u = double(g_style.lengths.next() >> 11) * 0x1p-53;
+      put(unit(v) * std::pow(10.0, -3.0 + 6.0 * u), d);
+      break;
+    }
+  }
+}
+
 RefRay ray_to(const float* org, V3 target) {
   RefRay r;
   for (int i = 0; i < 3; ++i) r.org[i] = org[i];
-  float_unit(target - of(org), r.dir);
+  style_direction(target - of(org), r.dir);
   r.tnear = 0.f;
   r.tfar = HUGE_VALF;
   return r;
@@ -263,7 +289,18 @@ void light_vector(const float direction[3], float out[3]) {
   out[0] = float(-x / len), out[1] = float(-y / len), out[2] = float(-z / len);
 }
 
-std::vector<AccuracyCase> build_suite(std::size_t n, uint64_t seed) {
+const char* directions_name(Directions d) {
+  switch (d) {
+    case Directions::Unit: return "unit";
+    case Directions::Given: return "given";
+    case Directions::Scaled: return "scaled";
+  }
+  return "?";
+}
+
+namespace {
+
+std::vector<AccuracyCase> build_style(std::size_t n, uint64_t seed) {
   Rng rng{{seed}};
   std::vector<AccuracyCase> suite;
   for (int i = 0; i <= 12; ++i) {
@@ -285,6 +322,22 @@ std::vector<AccuracyCase> build_suite(std::size_t n, uint64_t seed) {
   suite.push_back(terminator("terminator_r1e-3", {0.5e-3, -0.3e-3, -5e-3}, 1e-3, n, rng));
   suite.push_back(terminator("terminator_r1e3", {500, -300, -5000}, 1e3, n, rng));
   suite.push_back(terminator("terminator_far_origin", {1.0e6, 2.5e5, -4.0e5}, 1.0, n, rng));
+  return suite;
+}
+
+}  // namespace
+
+std::vector<AccuracyCase> build_suite(std::size_t n, uint64_t seed) {
+  std::vector<AccuracyCase> suite;
+  for (Directions mode : {Directions::Unit, Directions::Given, Directions::Scaled}) {
+    g_style = {mode, tools::SplitMix64{seed ^ 0x5ca1edd1ec7105ull}};
+    for (AccuracyCase& c : build_style(n, seed)) {
+      c.directions = mode;
+      if (mode != Directions::Unit) c.name += std::string("/") + directions_name(mode);
+      suite.push_back(std::move(c));
+    }
+  }
+  g_style = {};
   return suite;
 }
 

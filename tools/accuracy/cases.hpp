@@ -13,9 +13,18 @@ namespace raypack::accuracy {
 using reference::RefRay;
 using reference::RefSphere;
 
+/// How a case's primary ray directions are handed to the kernel.
+enum class Directions {
+  Unit,    ///< nudged by ulps until their float length is exactly 1 (the kernel's normalisation is the identity)
+  Given,   ///< the float rounding of the unit vector, as a caller computes it (float length 1 only by chance)
+  Scaled,  ///< the float rounding of the unit vector times a length 10^U(-3, 3), per ray
+};
+const char* directions_name(Directions d);
+
 struct AccuracyCase {
-  std::string name;
+  std::string name;             ///< the geometry's name, with "/given" or "/scaled" for those directions
   std::string group;            ///< far, tangent, ground, planet, far_origin, inside, shell, touching, terminator
+  Directions directions = Directions::Unit;
   double distance_ratio = 0.0;  ///< camera-to-centre distance / radius (0 where not meaningful)
   /// Ray origins a small fraction of a radius from a sphere's surface: a huge
   /// sphere seen from near it, or the gap of a thin shell. No float formula
@@ -29,10 +38,11 @@ struct AccuracyCase {
   std::vector<RefRay> rays;
 };
 
-/// Every case, `rays_per_case` primary rays each, deterministic from `seed`.
-/// Directions have float length exactly 1 (sqrt of the float dot product),
-/// so the kernel's normalisation is the identity and t needs no rescaling:
-/// the kernel and the reference judge bit-for-bit the same ray.
+/// Every case, `rays_per_case` primary rays each, deterministic from `seed`,
+/// once per Directions: the same origins, spheres and (up to the rounding of
+/// the direction) the same rays. Unit directions have float length exactly 1
+/// (sqrt of the float dot product); given and scaled ones are what callers
+/// pass. The reference judges each ray from its floats as the kernel gets them.
 std::vector<AccuracyCase> build_suite(std::size_t rays_per_case, uint64_t seed);
 
 /// The unit vector raypack::Scene::commit stores for a light direction.

@@ -138,6 +138,7 @@ bool measure_case(const AccuracyCase& c, const CaseReference& ref, Method method
                   std::string* error) {
   const auto start = std::chrono::steady_clock::now();
   out->case_name = c.name, out->group = c.group, out->distance_ratio = c.distance_ratio;
+  out->directions = c.directions;
   out->near_surface = c.near_surface, out->method = method, out->isa = isa;
   out->rays = c.rays.size();
   Scene scene;

@@ -24,6 +24,7 @@ CaseReference reference_for(const AccuracyCase& c);
 
 struct CaseResult {
   std::string case_name, group;
+  Directions directions = Directions::Unit;
   double distance_ratio = 0.0;
   bool near_surface = false;
   Method method = Method::Stable;

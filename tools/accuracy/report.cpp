@@ -47,11 +47,11 @@ json shadow_json(std::size_t rays, std::size_t self, std::size_t inside, std::si
 }  // namespace
 
 std::vector<Summary> summarise(const std::vector<CaseResult>& results) {
-  std::map<std::tuple<int, int, std::string>, std::pair<Summary, std::vector<std::vector<double>>>> groups;
+  std::map<std::tuple<int, int, int, std::string>, std::pair<Summary, std::vector<std::vector<double>>>> groups;
   for (const CaseResult& r : results) {
     for (const char* scope : {"all", r.near_surface ? "near_surface" : "suite"}) {
-      auto& g = groups[{int(r.method), int(r.isa), scope}];
-      g.first.method = r.method, g.first.isa = r.isa, g.first.scope = scope;
+      auto& g = groups[{int(r.method), int(r.isa), int(r.directions), scope}];
+      g.first.method = r.method, g.first.isa = r.isa, g.first.scope = scope, g.first.directions = r.directions;
       g.second.resize(5);
       add(&g.first, r, &g.second);
     }
@@ -70,7 +70,7 @@ std::vector<Summary> summarise(const std::vector<CaseResult>& results) {
 
 void print_table(FILE* out, const std::vector<CaseResult>& results, const std::vector<Summary>& summaries) {
   // Per case and method: the worst over the ISAs measured (they should agree bit for bit).
-  std::fprintf(out, "%-26s %-9s %6s %5s %5s %5s %6s %9s %9s %9s %7s %8s %6s %5s %5s %5s  %s\n", "case", "method",
+  std::fprintf(out, "%-34s %-9s %6s %5s %5s %5s %6s %9s %9s %9s %7s %8s %6s %5s %5s %5s  %s\n", "case", "method",
                "undec", "fhit", "fmiss", "mnear", "bands", "t_ulp_med", "t_ulp_p99", "t_ulp_max", "tc_max", "norm_max",
                "shadow", "self", "s_err", "gaps", "isas");
   for (std::size_t i = 0; i < results.size();) {
@@ -95,21 +95,23 @@ void print_table(FILE* out, const std::vector<CaseResult>& results, const std::v
       w.gaps_swallowed = std::max(w.gaps_swallowed, r.gaps_swallowed);
       w.worst_misclassified_bands = std::max(w.worst_misclassified_bands, r.worst_misclassified_bands);
     }
-    std::fprintf(out, "%-26s %-9s %6zu %5zu %5zu %5zu %6.3g %9.3g %9.3g %9.3g %7.3g %8.2g %6zu %5zu %5zu %5zu  %s%s\n",
+    std::fprintf(out, "%-34s %-9s %6zu %5zu %5zu %5zu %6.3g %9.3g %9.3g %9.3g %7.3g %8.2g %6zu %5zu %5zu %5zu  %s%s\n",
                  w.case_name.c_str(), method_name(w.method), w.undecidable, w.false_hits, w.false_misses,
                  w.missed_near_hits, w.worst_misclassified_bands, ulp.median, ulp.p99, ulp.max, cond.max, norm.max,
                  w.shadow_rays, w.self_intersections, shadow_errors, w.gaps_swallowed,
                  isas.c_str(), same ? " (bit-identical)" : " (DIFFER)");
     i = j;
   }
-  std::fprintf(out, "\nsummary (suite: all cases but the near-surface ones; near_surface: origins near a surface)\n");
-  std::fprintf(out, "%-9s %-7s %-12s %7s %6s %5s %5s %5s %9s %9s %9s %9s %7s %7s %9s %7s %6s %5s %5s %5s\n", "method",
-               "isa", "scope", "rays", "undec", "fhit", "fmiss", "mnear", "t_ulp_med", "t_ulp_p99", "t_ulp_max",
+  std::fprintf(out, "\nsummary (suite: all cases but the near-surface ones; near_surface: origins near a surface;\n"
+                   "dirs: unit = float length exactly 1, given = float rounding of the unit vector, scaled =\n"
+                   "that times 10^U(-3, 3))\n");
+  std::fprintf(out, "%-9s %-7s %-6s %-12s %7s %6s %5s %5s %5s %9s %9s %9s %9s %7s %7s %9s %7s %6s %5s %5s %5s\n", "method",
+               "isa", "dirs", "scope", "rays", "undec", "fhit", "fmiss", "mnear", "t_ulp_med", "t_ulp_p99", "t_ulp_max",
                "t_rel_max", "tc_p99", "tc_max", "norm_p99", "nc_max", "shadow", "self", "s_err", "gaps");
   for (const Summary& s : summaries) {
     if (s.scope == "all") continue;
-    std::fprintf(out, "%-9s %-7s %-12s %7zu %6zu %5zu %5zu %5zu %9.3g %9.3g %9.3g %9.2e %7.3g %7.3g %9.2e %7.3g %6zu %5zu %5zu %5zu\n",
-                 method_name(s.method), isa_name(s.isa), s.scope.c_str(), s.rays, s.undecidable, s.false_hits,
+    std::fprintf(out, "%-9s %-7s %-6s %-12s %7zu %6zu %5zu %5zu %5zu %9.3g %9.3g %9.3g %9.2e %7.3g %7.3g %9.2e %7.3g %6zu %5zu %5zu %5zu\n",
+                 method_name(s.method), isa_name(s.isa), directions_name(s.directions), s.scope.c_str(), s.rays, s.undecidable, s.false_hits,
                  s.false_misses, s.missed_near_hits, s.t_ulps.median, s.t_ulps.p99, s.t_ulps.max, s.t_rel.max,
                  s.t_cond.p99, s.t_cond.max, s.normal_rad.p99, s.normal_cond.max, s.shadow_rays, s.self_intersections, s.false_occlusions + s.missed_occlusions,
                  s.gaps_swallowed);
@@ -140,7 +142,8 @@ bool write_json(const std::string& path, const std::vector<AccuracyCase>& cases,
     json spheres = json::array();
     for (const RefSphere& s : c.spheres)
       spheres.push_back({{"center", {s.center[0], s.center[1], s.center[2]}}, {"radius", s.radius}});
-    jc.push_back({{"name", c.name}, {"group", c.group}, {"distance_ratio", c.distance_ratio},
+    jc.push_back({{"name", c.name}, {"group", c.group}, {"directions", directions_name(c.directions)},
+                  {"distance_ratio", c.distance_ratio},
                   {"near_surface", c.near_surface}, {"spheres", spheres}, {"rays", c.rays.size()},
                   {"light_direction", {c.light_direction[0], c.light_direction[1], c.light_direction[2]}}});
   }
@@ -150,6 +153,7 @@ bool write_json(const std::string& path, const std::vector<AccuracyCase>& cases,
     json e = counts_json(r.rays, r.undecidable, r.false_hits, r.false_misses, r.missed_near_hits,
                          r.worst_misclassified_bands);
     e["case"] = r.case_name, e["group"] = r.group, e["distance_ratio"] = r.distance_ratio;
+    e["directions"] = directions_name(r.directions);
     e["near_surface"] = r.near_surface;
     e["method"] = method_name(r.method), e["isa"] = isa_name(r.isa);
     e["reference_hits"] = r.reference_hits;
@@ -174,6 +178,7 @@ bool write_json(const std::string& path, const std::vector<AccuracyCase>& cases,
     json e = counts_json(s.rays, s.undecidable, s.false_hits, s.false_misses, s.missed_near_hits,
                          s.worst_misclassified_bands);
     e["method"] = method_name(s.method), e["isa"] = isa_name(s.isa), e["scope"] = s.scope, e["cases"] = s.cases;
+    e["directions"] = directions_name(s.directions);
     e["t_ulps"] = spread_json(s.t_ulps);
     e["t_rel"] = spread_json(s.t_rel);
     e["t_cond"] = spread_json(s.t_cond);

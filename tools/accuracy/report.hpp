@@ -15,6 +15,7 @@ struct Summary {
   Method method = Method::Stable;
   Isa isa = Isa::Scalar;
   std::string scope;  ///< "suite" (all but near-surface cases), "near_surface", "all"
+  Directions directions = Directions::Unit;
   std::size_t cases = 0, rays = 0, undecidable = 0, false_hits = 0, false_misses = 0, missed_near_hits = 0;
   double worst_misclassified_bands = 0.0;
   Spread t_ulps, t_rel, t_cond, normal_rad, normal_cond;
@@ -22,7 +23,7 @@ struct Summary {
               missed_occlusions = 0, gaps_swallowed = 0;
 };
 
-/// One summary per method, ISA and scope.
+/// One summary per method, ISA, directions style and scope.
 std::vector<Summary> summarise(const std::vector<CaseResult>& results);
 
 void print_table(FILE* out, const std::vector<CaseResult>& results, const std::vector<Summary>& summaries);
