@@ -1,25 +1,50 @@
-// Caller ray streams cut into packets of the ISA's width: directions are
-// normalised here (t ranges scaled to match, hits scaled back), the tail
-// packet is padded with inactive lanes, then the same nearest-hit and
-// any-hit kernels as the renderer's run.
+// Caller ray streams cut into packets of the ISA's width, each in two forms:
+// the caller's ray exactly (its direction scaled by a power of two, the t
+// range to match), which `precise` traces and `stable` refines its hits on,
+// and a unit-direction form (normalised in float, t range scaled by |d|)
+// for the float methods. The tail packet is padded with inactive lanes, then
+// the same nearest-hit and any-hit kernels as the renderer's run.
 #pragma once
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 
 #include "accel.hpp"
+#include "methods/precise_rounding.hpp"
 #include "refine.hpp"
 #include "render_settings.hpp"
 
 namespace raypack::RAYPACK_ISA {
 
-/// Rays [i, i + n) of a stream as a unit-direction packet, with |d| per lane
-/// (to scale t back to the caller's units) and the caller's own t range.
+/// Rays [i, i + n) of a stream.
+/// - caller: origin, d·m and the t range over m, for m the power of two
+///   nearest 1/|d| (so |d·m| lies in (1/√2, √2]): exactly the caller's ray,
+///   with t·m the caller's t (scaling by m is exact, bar overflow).
+/// - unit: d·m normalised in float, t range times |d·m|: what the float
+///   methods assume. (The same floats as normalising d itself: each step
+///   scales exactly by m.)
 template <class Lane>
 struct StreamPacket {
-  RayPacket<Lane> ray;
-  Lane length, tnear, tfar;
+  RayPacket<Lane> caller, unit;
+  Lane scale;   ///< m: the caller's t is the caller packet's t times m
+  Lane length;  ///< |d·m| in float: the caller packet's t is the unit packet's over it
+  Lane tnear, tfar;
 };
+
+/// The largest power of two at or below v (positive, normal v): its exponent bits.
+inline float power_of_two_part(float v) {
+  uint32_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  bits &= 0x7f800000u;
+  std::memcpy(&v, &bits, sizeof v);
+  return v;
+}
+template <class A>
+inline xsimd::batch<float, A> power_of_two_part(const xsimd::batch<float, A>& v) {
+  using I = xsimd::batch<int32_t, A>;
+  return xsimd::bitwise_cast<xsimd::batch<float, A>>(xsimd::bitwise_cast<I>(v) & I(0x7f800000));
+}
 
 /// Loads rays [i, i + n) (n <= width); the tail packet is padded with lanes
 /// that can never hit.
@@ -42,26 +67,46 @@ inline StreamPacket<Lane> load_stream_packet(const RayStream& rays, std::size_t 
     }
   }
   using xsimd::sqrt;
-  const Vec3<Lane> d = {v[3], v[4], v[5]};
+  // |d|² lies in [1e-36, 1e36] (valid_rays), so m and 1/m are normal floats.
+  const Vec3<Lane> raw = {v[3], v[4], v[5]};
+  const Lane scale = power_of_two_part(Lane(1.41421356f) / sqrt(dot(raw, raw)));
+  const Lane inv_scale = Lane(1.f) / scale;  // a power of two too: exact
+  const Vec3<Lane> d = raw * scale;
   const Lane length = sqrt(dot(d, d));
+  const Lane tnear = v[6] * inv_scale, tfar = v[7] * inv_scale;
   // The kernels' tmax is exclusive; the stream's tfar is inclusive. A range
-  // the caller gave empty (tnear > tfar) stays empty: scaled by |d| the two
-  // could round together (a denormal tnear over tfar = 0 both become 0).
+  // the caller gave empty (tnear > tfar) stays empty: scaled, the two could
+  // round together (a denormal tnear over tfar = 0 both become 0).
   const Lane inf(std::numeric_limits<float>::infinity());
   const MaskOf<Lane> empty = lanes_not(v[6] <= v[7]);
-  return {{{v[0], v[1], v[2]}, {d.x / length, d.y / length, d.z / length}, select(empty, inf, v[6] * length),
-           select(empty, -inf, next_up(v[7] * length))},
-          length, v[6], v[7]};
+  const Vec3<Lane> org = {v[0], v[1], v[2]};
+  return {{org, d, select(empty, inf, tnear), select(empty, -inf, next_up(tfar))},
+          {org, {d.x / length, d.y / length, d.z / length}, select(empty, inf, tnear * length),
+           select(empty, -inf, next_up(tfar * length))},
+          scale,
+          length,
+          v[6],
+          v[7]};
 }
 
-/// A hit's t in the caller's units. Scaling the range by |d| and t back by
-/// 1/|d| rounds, so t can land an ulp (or, near zero, a denormal) outside
-/// [tnear, tfar]; it is clamped to the range the hit was accepted in.
+/// A hit's t in the caller's units from the caller packet's t (times m,
+/// exact but for overflow or denormals). The unit packet's t range rounds,
+/// so its t can land an ulp (or, near zero, a denormal) outside [tnear,
+/// tfar]; it is clamped to the range the hit was accepted in.
 template <class Lane>
 inline Lane caller_t(const Lane& t, const StreamPacket<Lane>& p) {
-  const Lane scaled = t / p.length;
+  const Lane scaled = t * p.scale;
   const Lane above = select(scaled < p.tnear, p.tnear, scaled);
   return select(above > p.tfar, p.tfar, above);
+}
+
+/// Whether every lane's caller direction is unit to 2^-22: then a method
+/// tracing the caller packet may use the shared-origin sphere skip, whose
+/// filter assumes unit directions (intersect.hpp).
+template <class Lane>
+inline bool caller_directions_unit(const StreamPacket<Lane>& p) {
+  using xsimd::abs;
+  return all(abs(p.length - Lane(1.f)) < Lane(0x1p-22f));
 }
 
 /// Lanes whose ray the API accepts: finite origin and direction, t bounds not
@@ -121,33 +166,47 @@ inline void store_stream(const Lane& value, float* dst, std::size_t i, std::size
 
 /// `shared` is null, or holds the spheres seen from the origin every ray of
 /// the stream starts at (brute force then skips spheres as for camera rays).
+/// Methods with kTracesCallerRay trace the caller packet and report its
+/// correctly rounded t; the others trace the unit packet, and those with
+/// kRefinesInDouble take the double root of their hit on the caller packet.
 template <class Method, class Lane>
 inline void intersect_stream(const detail::SceneView& scene, const detail::SharedOriginSpheres* shared,
                              std::size_t begin, std::size_t end, const RayStream& rays, const HitStream& hits) {
   constexpr std::size_t W = kWidth<Lane>;
+  constexpr bool kCaller = Method::kTracesCallerRay;
   const Lane inf(std::numeric_limits<float>::infinity());
   for (std::size_t i = begin; i < end; i += W) {
     const std::size_t n = std::min(W, end - i);
     const StreamPacket<Lane> packet = load_stream_packet<Lane>(rays, i, n);
-    const RayPacket<Lane>& ray = packet.ray;
+    const RayPacket<Lane>& ray = kCaller ? packet.caller : packet.unit;
     HitPacket<Lane> hit = no_hit(ray);
-    if (shared != nullptr) {
+    if (shared != nullptr && (!kCaller || caller_directions_unit(packet))) {
       trace_nearest_camera<Method>(scene, *shared, ray, hit);
     } else {
       trace_nearest<Method>(scene, ray, hit);
     }
     const MaskOf<Lane> hit_mask = is_hit(hit);
-    const bool wants_spheres = any(hit_mask) && (Method::kRefinesInDouble || hits.ng_x != nullptr);
+    const bool wants_spheres = any(hit_mask) && (kCaller || Method::kRefinesInDouble || hits.ng_x != nullptr);
     // The hit lanes' spheres, read once for the refinement and the normals.
     const HitSpheres<Lane> hit_data = wants_spheres ? hit_spheres(scene, hit, hit_mask) : HitSpheres<Lane>{};
-    if (wants_spheres) refine_nearest<Method>(ray, hit_data.sphere, hit_mask, hit);
-    store_stream(select(hit_mask, caller_t(hit.t, packet), inf), hits.t, i, n);
+    // t on the caller packet.
+    Lane t = kCaller ? hit.t : hit.t / packet.length;
+    if (wants_spheres) {
+      if constexpr (kCaller) {
+        round_nearest_correctly(packet.caller, hit_data.sphere, hit_mask, t);
+      } else {
+        refine_nearest<Method>(packet.caller, hit_data.sphere, hit_mask, t);
+      }
+    }
+    store_stream(select(hit_mask, caller_t(t, packet), inf), hits.t, i, n);
     alignas(64) float ids[W];
     store(hit.id, ids);
     for (std::size_t k = 0; k < n; ++k) hits.sphere[i + k] = bits_id(ids[k]);
     if (hits.ng_x != nullptr) {
       Vec3<Lane> ng = {Lane(0.f), Lane(0.f), Lane(0.f)};
-      if (any(hit_mask)) ng = select(hit_mask, Method::normal(ray, hit_data.sphere, hit.t), ng);
+      // The normal at the t reported: the refined one back in the unit packet's units.
+      const Lane ray_t = kCaller ? t : Method::kRefinesInDouble ? t * packet.length : hit.t;
+      if (any(hit_mask)) ng = select(hit_mask, Method::normal(ray, hit_data.sphere, ray_t), ng);
       store_stream(ng.x, hits.ng_x, i, n);
       store_stream(ng.y, hits.ng_y, i, n);
       store_stream(ng.z, hits.ng_z, i, n);
@@ -161,8 +220,9 @@ inline void occluded_stream(const detail::SceneView& scene, std::size_t begin, s
   constexpr std::size_t W = kWidth<Lane>;
   for (std::size_t i = begin; i < end; i += W) {
     const std::size_t n = std::min(W, end - i);
-    const RayPacket<Lane> ray = load_stream_packet<Lane>(rays, i, n).ray;
-    const MaskOf<Lane> blocked = trace_occluded<Method>(scene, ray);
+    const StreamPacket<Lane> packet = load_stream_packet<Lane>(rays, i, n);
+    const MaskOf<Lane> blocked =
+        trace_occluded<Method>(scene, Method::kTracesCallerRay ? packet.caller : packet.unit);
     alignas(64) float flags[W];
     store(select(blocked, Lane(1.f), Lane(0.f)), flags);
     for (std::size_t k = 0; k < n; ++k) occluded[i + k] = flags[k] != 0.f;

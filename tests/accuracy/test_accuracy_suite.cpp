@@ -67,6 +67,7 @@ TEST(AccuracySuite, InputsAreExactlyWhatTheKernelSees) {
     float light[3];
     light_vector(c.light_direction, light);
     EXPECT_EQ(length(light), 1.f) << c.name;
+    if (c.directions != Directions::Unit) continue;
     for (std::size_t i = 0; i < c.rays.size(); ++i) ASSERT_EQ(length(c.rays[i].dir), 1.f) << c.name << " ray " << i;
   }
 }
@@ -95,10 +96,20 @@ TEST_P(AccuracyOnIsa, StableAndPreciseClassifyEveryCase) {
       // build whose libm rounds the case inputs differently (the sanitizer
       // build) found one false hit of stable in "planet".
       if (m == Method::Stable && r.near_surface) continue;
+      EXPECT_LT(r.undecidable, r.rays) << r.case_name;  // something was judged
+      if (m == Method::Stable && r.directions != Directions::Unit) {
+        // Stable decides hit or miss in float on the direction normalised in
+        // float, which turns by up to about an ulp: at millions of radii
+        // (far_3.16e+06/scaled, far_1e+07/scaled) that is beyond the band
+        // of half-ulp input moves, and a few rays just outside it (measured:
+        // 1 and 9 of 2000, within 1.81 bands) are misjudged.
+        EXPECT_LE(r.worst_misclassified_bands, 2.0) << r.case_name;
+        EXPECT_LE(misclassified(r), r.rays / 100) << r.case_name;
+        continue;
+      }
       EXPECT_EQ(r.false_hits, 0u) << r.case_name << " " << method_name(m);
       EXPECT_EQ(r.false_misses, 0u) << r.case_name << " " << method_name(m);
       EXPECT_EQ(r.missed_near_hits, 0u) << r.case_name << " " << method_name(m);
-      EXPECT_LT(r.undecidable, r.rays) << r.case_name;  // something was judged
     }
   }
 }
@@ -116,39 +127,60 @@ TEST_P(AccuracyOnIsa, StableIsBackwardStable) {
   EXPECT_LE(spread_of(ulps).median, 1.0);
 }
 
-TEST_P(AccuracyOnIsa, StableMeetsFourUlpsP99AwayFromNearSurfaceOrigins) {
-  // The target. Grazing rays and origins deep inside a large sphere
-  // are ill-conditioned in float (tens of ulps: measured p99 15 before);
-  // the stream path refines those hits' t in double (kernel/src/refine.hpp).
-  // Measured: p99 2.3, max 19 (inside_r_1e+04) at 2000 rays per case.
-  std::vector<double> ulps;
+TEST_P(AccuracyOnIsa, StableStreamsBeatEmbreesBoundsOnEveryCase) {
+  // The target: median at most 0.5 ulp and p99 at most 2 on every
+  // case, directions as given included (Embree 3.13.5 measured a worst
+  // median of 0.72 and a worst p99 of 4.05 there). The float t errs by
+  // about an ulp where f = o - c rounds (far spheres: medians 0.4 to 1.1
+  // before) and by many ulps near tangency once the direction is normalised
+  // in float (tangent_64/scaled: p99 23.6 before); every hit's t now comes
+  // from the double root on the caller's own ray (kernel/src/refine.hpp).
   for (const CaseResult& r : results(Method::Stable, GetParam())) {
-    if (r.near_surface) continue;
-    ulps.insert(ulps.end(), r.t_ulps.begin(), r.t_ulps.end());
-    // Grazing rays were the worst (tangent_64: p99 33, max 90); now a few ulps.
-    if (r.case_name.rfind("tangent_", 0) == 0) {
-      EXPECT_LE(spread_of(r.t_ulps).p99, 4.0) << r.case_name;
-    }
+    EXPECT_LE(spread_of(r.t_ulps).median, 0.5) << r.case_name;
+    EXPECT_LE(spread_of(r.t_ulps).p99, 2.0) << r.case_name;
+    // Measured: the double root rounded once, at most half an ulp and a hair.
+    EXPECT_LE(spread_of(r.t_ulps).max, 0.5 + 1e-6) << r.case_name;
   }
-  EXPECT_LE(spread_of(ulps).p99, 4.0);
+}
+
+TEST_P(AccuracyOnIsa, PreciseIsCorrectlyRoundedForDirectionsAsGiven) {
+  // Precise traces the caller's direction (times a power of two) in double,
+  // never normalised in float; its t is correctly rounded on every case and
+  // style, the normal within 1e-7 rad (measured: at most 5e-8).
+  // Normalising in float, t was 8.2 ulps off at p99 on tangent_64/given
+  // and 23.6 on tangent_64/scaled.
+  for (Directions style : {Directions::Given, Directions::Scaled}) {
+    std::size_t cases = 0;
+    for (const CaseResult& r : results(Method::Precise, GetParam())) {
+      if (r.directions != style) continue;
+      ++cases;
+      EXPECT_LE(spread_of(r.t_ulps).max, 0.5 + 1e-6) << r.case_name;
+      EXPECT_LE(spread_of(r.normal_rad).max, 1e-7) << r.case_name;
+      EXPECT_EQ(misclassified(r), 0u) << r.case_name;
+    }
+    EXPECT_EQ(cases, suite().size() / 3) << directions_name(style);
+  }
 }
 
 TEST_P(AccuracyOnIsa, PreciseIsCorrectlyRoundedEvenNearAHugeSurface) {
   for (const CaseResult& r : results(Method::Precise, GetParam())) {
-    // Double carries 29 bits beyond float: t is the float nearest the reference
-    // but for a double rounding (a hair over half an ulp).
+    // The double root, and exact sign tests in quad where its error bound
+    // reaches the midpoint between two floats: t is the float nearest the
+    // reference (the hair is the reference's own rounding to double).
     EXPECT_LE(spread_of(r.t_ulps).max, 0.5 + 1e-6) << r.case_name;
     EXPECT_LE(spread_of(r.t_rel).max, 1e-7) << r.case_name;
-    EXPECT_LE(spread_of(r.normal_rad).max, 1e-6) << r.case_name;
+    EXPECT_LE(spread_of(r.normal_rad).max, 1e-7) << r.case_name;
   }
 }
 
-TEST_P(AccuracyOnIsa, StableLosesTNearAHugeSurfaceWherePreciseHolds) {
-  // Camera one unit above a sphere of radius 1e5: |f|² - r² rounds at ulp(1e10).
-  const CaseResult& stable = result(Method::Stable, GetParam(), "ground_r1e5");
-  const CaseResult& precise = result(Method::Precise, GetParam(), "ground_r1e5");
-  EXPECT_GT(spread_of(stable.t_rel).max, 1e-3);
-  EXPECT_LE(spread_of(precise.t_rel).max, 1e-7);
+TEST_P(AccuracyOnIsa, StreamsHoldTNearAHugeSurface) {
+  // Camera one unit above a sphere of radius 1e5: |f|² - r² rounds at
+  // ulp(1e10) in float. Precise is in double throughout; stable's stream t
+  // is the double root of the hit its float test found.
+  for (const char* name : {"ground_r1e5", "ground_r1e5/given", "ground_r1e5/scaled"}) {
+    EXPECT_LE(spread_of(result(Method::Stable, GetParam(), name).t_rel).max, 1e-7) << name;
+    EXPECT_LE(spread_of(result(Method::Precise, GetParam(), name).t_rel).max, 1e-7) << name;
+  }
 }
 
 TEST_P(AccuracyOnIsa, NoShadowAcneAndNoSwallowedGaps) {

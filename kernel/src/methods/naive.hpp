@@ -30,6 +30,8 @@ struct NaiveMethod {
   static constexpr bool kSharedOriginFilter = false;
   /// No double refinement of t after the nearest hit (refine.hpp).
   static constexpr bool kRefinesInDouble = false;
+  /// Ray streams trace the unit-direction packet (stream_kernels.hpp).
+  static constexpr bool kTracesCallerRay = false;
 
   template <class Lane>
   static MaskOf<Lane> intersect(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,

@@ -18,21 +18,28 @@ struct PreciseMethod {
   static constexpr bool kSharedOriginFilter = true;
   /// Its t is already from double steps: no refinement after the nearest hit (refine.hpp).
   static constexpr bool kRefinesInDouble = false;
+  /// Ray streams trace the caller's ray as given (direction times a power of
+  /// two, stream_kernels.hpp) and round t correctly (precise_rounding.hpp).
+  static constexpr bool kTracesCallerRay = true;
 
   /// The float prefilter is forced inline (as stable's test is): out of
   /// line, every shadow packet's test of every sphere was a call.
   template <class Lane>
   RAYPACK_HOT_INLINE static MaskOf<Lane> intersect(const RayPacket<Lane>& r, const SphereLanes<Lane>& s,
                                                     const Lane& tmax, Lane& t) {
-    // Conservative float prefilter: the float discriminant's rounding error is
-    // below 2^-18·(|f|² + r²) (plus a floor for denormals); only lanes beyond
-    // that are sure misses. Where |f|² could overflow it passes every lane.
+    // Conservative float prefilter on a·disc = (f·d)² - a·(|f|² - r²), a =
+    // |d|² (stream rays reach this method with the caller's direction scaled
+    // by a power of two, a in (1/2, 2]; camera rays have a = 1 to an ulp).
+    // Its rounding error is below 2^-20·a·(|f|² + r²); a slack of 2^-18 of
+    // that (plus a floor for denormals) keeps every lane the double test
+    // accepts. Where |f|² could overflow it passes every lane.
     const Vec3<Lane> ff = r.org - s.center;
     const Lane fb = dot(ff, r.dir);
-    const Vec3<Lane> fperp = ff - r.dir * fb;
     const Lane f2 = dot(ff, ff);
+    const Lane a = dot(r.dir, r.dir);
     const Lane slack = (f2 + xsimd::abs(s.radius2)) * Lane(kFilterSlack) + Lane(kFilterFloor);
-    const MaskOf<Lane> maybe = (s.radius2 - dot(fperp, fperp) >= -slack) || lanes_not(f2 < Lane(kFilterRange));
+    const MaskOf<Lane> maybe =
+        (filter_fma(fb, fb, a * (slack - (f2 - s.radius2))) >= Lane(0.f)) || lanes_not(f2 < Lane(kFilterRange));
     if (!any(maybe)) return no_lanes<Lane>();
     return intersect_exact(r, s, tmax, t);
   }
@@ -58,7 +65,8 @@ struct PreciseMethod {
     return solve(r, tmax, t, [&](std::size_t part) { return origin_of(r, s, part); });
   }
 
-  /// Unit outward normal from the double perpendicular vector and root.
+  /// Unit outward normal from the double perpendicular vector and root:
+  /// P - C = perp + (t + b/a)·d, |t + b/a| = sqrt(disc / a).
   template <class Lane>
   static Vec3<Lane> normal(const RayPacket<Lane>& r, const SphereLanes<Lane>& s, const Lane& t) {
     using D = DoubleOf<Lane>;
@@ -68,12 +76,12 @@ struct PreciseMethod {
       const Vec3<D> f = origin_of(r, s, part).f;
       const D radius = double_part(s.radius, part);
       const Vec3<D> d = double_parts(r.dir, part);
-      const D inv_a = D(2.0) - dot(d, d);  // 1 / |d|², as in solve
+      const D inv_a = inverse_length2(dot(d, d));
       const D b = dot(f, d) * inv_a;
       const Vec3<D> perp = f - d * b;
       const D disc = radius * radius - dot(perp, perp);
       using xsimd::sqrt;
-      const D root = sqrt(select(disc > D(0.0), disc, D(0.0)) * inv_a);
+      const D root = sqrt(select(disc > D(0.0), disc, D(0.0)) * inv_a);  // |t + b/a|
       const D along = select(double_part(t, part) + b < D(0.0), negate(root), root);
       const Vec3<D> n = perp + d * along;
       const D len = sqrt(dot(n, n));
@@ -82,7 +90,17 @@ struct PreciseMethod {
     return {from_double_parts<Lane>(nx), from_double_parts<Lane>(ny), from_double_parts<Lane>(nz)};
   }
 
- private:
+ public:
+  /// 1 / a for a = |d|² in double: 2 - a where a is within 2^-20 of 1 (camera
+  /// rays, normalised in float: the error (1 - a)² is below 2^-40 and renders
+  /// keep their bits), the division elsewhere (stream rays as the caller gave
+  /// them, scaled by a power of two: a in (1/2, 2]).
+  template <class D>
+  RAYPACK_HOT_INLINE static D inverse_length2(const D& a) {
+    using xsimd::abs;
+    return select(abs(D(1.0) - a) < D(0x1p-20), D(2.0) - a, D(1.0) / a);
+  }
+
   /// What the double test needs from the origin and the sphere: f = o - c,
   /// the quadratic's constant term f2_r2 = |f|² - r², and r².
   template <class D>
@@ -119,29 +137,45 @@ struct PreciseMethod {
     for (std::size_t part = 0; part < kParts; ++part) {
       const Origin<D> o = origin(part);
       const Vec3<D> d = double_parts(r.dir, part);
-      const D t_lo = double_part(r.tmin, part);
-      // The float direction is unit only to a few 2^-24, which alone moves t
-      // by an ulp: keep a = d·d, roots of a t² + 2 b t + c with
-      // b² - a c = a (r² - |perp|²), perp = f - d b / a. Directions reach the
-      // kernels normalised, so 1/a = 2 - a to (1 - a)² < 2^-40: no division.
       const D a = dot(d, d);
-      const D inv_a = D(2.0) - a;
-      const D b = dot(o.f, d);
-      const Vec3<D> perp = o.f - d * (b * inv_a);
-      const D disc = o.r2 - dot(perp, perp);
-      using xsimd::copysign;
-      using xsimd::sqrt;
-      const D root = sqrt(select(disc >= D(0.0), disc, D(0.0)) * a);
-      const D big = negate(b + copysign(root, b));
-      const D q = big * inv_a;
-      const D t0 = o.f2_r2 / big;
-      const D near_t = select(t0 < q, t0, q);
-      const D far_t = select(t0 < q, q, t0);
-      const D chosen = select(near_t >= t_lo, near_t, far_t);
-      out[part] = select(disc >= D(0.0), chosen, D(std::numeric_limits<double>::quiet_NaN()));
+      out[part] = roots(o, d, a, inverse_length2(a), double_part(r.tmin, part)).t;
     }
     t = from_double_parts<Lane>(out);
     return (t >= r.tmin) && (t < tmax);
+  }
+
+ public:
+  /// The roots of one part and the steps that made them (precise_rounding.hpp
+  /// bounds their error from these).
+  template <class D>
+  struct Roots {
+    D b, disc, root, big, q, t0;
+    D near_t, far_t;
+    D t;  ///< the near root if it lies at or after t_lo, else the far one; NaN when disc < 0
+  };
+
+  /// d is the caller's direction (times a power of two) or a camera ray's
+  /// float-normalised one: keep a = d·d, roots of a t² + 2 b t + c with
+  /// b² - a c = a (r² - |perp|²), perp = f - d b / a; inv_a is 1/a (or an
+  /// approximation of it, inverse_length2).
+  template <class D>
+  RAYPACK_HOT_INLINE static Roots<D> roots(const Origin<D>& o, const Vec3<D>& d, const D& a, const D& inv_a,
+                                           const D& t_lo) {
+    using xsimd::copysign;
+    using xsimd::sqrt;
+    Roots<D> x;
+    x.b = dot(o.f, d);
+    const Vec3<D> perp = o.f - d * (x.b * inv_a);
+    x.disc = o.r2 - dot(perp, perp);
+    x.root = sqrt(select(x.disc >= D(0.0), x.disc, D(0.0)) * a);
+    x.big = negate(x.b + copysign(x.root, x.b));
+    x.q = x.big * inv_a;
+    x.t0 = o.f2_r2 / x.big;
+    x.near_t = select(x.t0 < x.q, x.t0, x.q);
+    x.far_t = select(x.t0 < x.q, x.q, x.t0);
+    const D chosen = select(x.near_t >= t_lo, x.near_t, x.far_t);
+    x.t = select(x.disc >= D(0.0), chosen, D(std::numeric_limits<double>::quiet_NaN()));
+    return x;
   }
 };
 
