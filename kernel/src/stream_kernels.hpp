@@ -18,8 +18,8 @@
 namespace raypack::RAYPACK_ISA {
 
 /// Rays [i, i + n) of a stream.
-/// - caller: origin, d·m and the t range over m, for m the power of two
-///   nearest 1/|d| (so |d·m| lies in (1/√2, √2]): exactly the caller's ray,
+/// - caller: origin, d·m and the t range over m, for m a power of two
+///   near 1/|d| (|d·m| in [1/√2, √2)): exactly the caller's ray,
 ///   with t·m the caller's t (scaling by m is exact, bar overflow).
 /// - unit: d·m normalised in float, t range times |d·m|: what the float
 ///   methods assume. (The same floats as normalising d itself: each step
@@ -32,18 +32,25 @@ struct StreamPacket {
   Lane tnear, tfar;
 };
 
-/// The largest power of two at or below v (positive, normal v): its exponent bits.
-inline float power_of_two_part(float v) {
-  uint32_t bits;
-  std::memcpy(&bits, &v, sizeof bits);
-  bits &= 0x7f800000u;
-  std::memcpy(&v, &bits, sizeof v);
-  return v;
+/// m and 1/m for a squared length |d|² (a normal float): with 2^E <= |d|² <
+/// 2^(E + 1), m = 2^-k for k = ceil(E / 2), so |d·m| lies in [1/√2, √2).
+/// Built from the exponent bits: no square root or division per ray.
+inline void power_of_two_scale(float length2, float* scale, float* inv_scale) {
+  int32_t bits;
+  std::memcpy(&bits, &length2, sizeof bits);
+  const int32_t k = ((bits >> 23) - 126) >> 1;  // ceil(E / 2), E = exponent - 127
+  const int32_t m = (127 - k) << 23, inv = (127 + k) << 23;
+  std::memcpy(scale, &m, sizeof m);
+  std::memcpy(inv_scale, &inv, sizeof inv);
 }
 template <class A>
-inline xsimd::batch<float, A> power_of_two_part(const xsimd::batch<float, A>& v) {
+inline void power_of_two_scale(const xsimd::batch<float, A>& length2, xsimd::batch<float, A>* scale,
+                               xsimd::batch<float, A>* inv_scale) {
+  using F = xsimd::batch<float, A>;
   using I = xsimd::batch<int32_t, A>;
-  return xsimd::bitwise_cast<xsimd::batch<float, A>>(xsimd::bitwise_cast<I>(v) & I(0x7f800000));
+  const I k = ((xsimd::bitwise_cast<I>(length2) >> 23) - I(126)) >> 1;
+  *scale = xsimd::bitwise_cast<F>((I(127) - k) << 23);
+  *inv_scale = xsimd::bitwise_cast<F>((I(127) + k) << 23);
 }
 
 /// Loads rays [i, i + n) (n <= width); the tail packet is padded with lanes
@@ -69,8 +76,8 @@ inline StreamPacket<Lane> load_stream_packet(const RayStream& rays, std::size_t 
   using xsimd::sqrt;
   // |d|² lies in [1e-36, 1e36] (valid_rays), so m and 1/m are normal floats.
   const Vec3<Lane> raw = {v[3], v[4], v[5]};
-  const Lane scale = power_of_two_part(Lane(1.41421356f) / sqrt(dot(raw, raw)));
-  const Lane inv_scale = Lane(1.f) / scale;  // a power of two too: exact
+  Lane scale, inv_scale;
+  power_of_two_scale(dot(raw, raw), &scale, &inv_scale);
   const Vec3<Lane> d = raw * scale;
   const Lane length = sqrt(dot(d, d));
   const Lane tnear = v[6] * inv_scale, tfar = v[7] * inv_scale;
