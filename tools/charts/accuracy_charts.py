@@ -98,27 +98,35 @@ def measured_speeds(raypack, methods, isas, repeat, scene):
     return speeds
 
 
-def summaries(acc, scope):
-    return {(s["method"], s["isa"]): s for s in acc.get("summary", []) if s.get("scope") == scope}
+def summaries(acc, scope, directions="unit"):
+    """Summaries of one scope and directions style (JSON before the styles existed: unit)."""
+    return {(s["method"], s["isa"]): s for s in acc.get("summary", [])
+            if s.get("scope") == scope and s.get("directions", "unit") == directions}
 
 
 def speed_vs_error(acc, speeds, path, plt):
-    suite = summaries(acc, "suite")
-    near = summaries(acc, "near_surface")
     fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharey=True)
-    panels = [(axes[0], suite, lambda s: s["t_ulps"]["p99"], "t error, p99 over the suite (ulps)", 1e-2, True),
-              (axes[1], near, lambda s: s["t_rel"]["max"], "t error, max relative, near-surface origins", 1e-9, False)]
-    for ax, table, metric, label, floor, tell_wrong in panels:
-        for (method, isa), speed in sorted(speeds.items()):
-            s = table.get((method, isa))
-            if s is None:
-                continue
-            wrong = s["false_hits"] + s["false_misses"] + s["missed_near_hits"]
-            x = max(metric(s), floor)
-            ax.scatter(x, speed, marker=MARKERS.get(method, "x"), s=70, color=COLOURS.get(isa, "k"), edgecolors="k",
-                       zorder=3)
-            note = f" ({wrong} misjudged)" if wrong and tell_wrong and isa == "avx512" else ""
-            ax.annotate(f"{method}/{isa}{note}", (x, speed), textcoords="offset points", xytext=(6, 4), fontsize=7)
+    # Filled markers: unit directions (float length exactly 1); hollow: the
+    # same rays with directions as callers give them (times 10^U(-3, 3)).
+    panels = [(axes[0], "suite", lambda s: s["t_ulps"]["p99"], "t error, p99 over the suite (ulps)", 1e-2, True),
+              (axes[1], "near_surface", lambda s: s["t_rel"]["max"], "t error, max relative, near-surface origins",
+               1e-9, False)]
+    for ax, scope, metric, label, floor, tell_wrong in panels:
+        for directions, filled in (("unit", True), ("scaled", False)):
+            table = summaries(acc, scope, directions)
+            for (method, isa), speed in sorted(speeds.items()):
+                s = table.get((method, isa))
+                if s is None:
+                    continue
+                wrong = s["false_hits"] + s["false_misses"] + s["missed_near_hits"]
+                x = max(metric(s), floor)
+                colour = COLOURS.get(isa, "k")
+                ax.scatter(x, speed, marker=MARKERS.get(method, "x"), s=70, color=colour if filled else "none",
+                           edgecolors=colour if not filled else "k", zorder=3)
+                note = f" ({wrong} misjudged)" if wrong and tell_wrong and isa == "avx512" else ""
+                if filled or isa == "avx512":
+                    ax.annotate(f"{method}/{isa}{'' if filled else ' as given'}{note}", (x, speed),
+                                textcoords="offset points", xytext=(6, 4), fontsize=7)
         ax.set_xscale("log")
         ax.set_xlabel(label)
         ax.grid(True, which="both", alpha=0.3)
@@ -127,6 +135,7 @@ def speed_vs_error(acc, speeds, path, plt):
         axes[1].scatter([], [], color=colour, label=isa)
     for method, marker in MARKERS.items():
         axes[1].scatter([], [], marker=marker, color="w", edgecolors="k", label=method)
+    axes[1].scatter([], [], marker="o", color="none", edgecolors="k", label="hollow: directions as given")
     axes[1].legend(loc="best", fontsize=8)
     fig.suptitle("raypack: speed against accuracy (" + acc.get("cpu", "") + ")", fontsize=10)
     fig.tight_layout()
@@ -139,32 +148,49 @@ def error_vs_distance(acc, path, plt, isa):
             and r.get("group") in ("far", "tangent")]
     if not rows:
         fail(f"no far/tangent results for ISA {isa} in the accuracy JSON")
-    fig, axes = plt.subplots(1, 2, figsize=(12, 5))
+    styles = sorted({r.get("directions", "unit") for r in rows}, key=lambda d: ("unit", "given", "scaled").index(d))
+    shown = [d for d in ("unit", "scaled") if d in styles] or styles[:1]
+    fig, axes = plt.subplots(1, len(shown) + 1, figsize=(6 * (len(shown) + 1), 5))
+    titles = {"unit": "directions of float length exactly 1",
+              "given": "directions as given (float rounding of unit vectors)",
+              "scaled": "directions as given, lengths 10^U(-3, 3)"}
+    for panel, directions in enumerate(shown):
+        ax = axes[panel]
+        for method in METHODS:
+            for group, style in (("far", "-"), ("tangent", "--")):
+                pts = sorted((r["distance_ratio"], r) for r in rows if r["method"] == method and r["group"] == group
+                             and r.get("directions", "unit") == directions)
+                if not pts:
+                    continue
+                x = [p[0] for p in pts]
+                err = [max(p[1]["t_ulps"]["p99"], FLOOR) for p in pts]
+                ax.plot(x, err, style, marker=MARKERS[method], color=METHOD_COLOURS[method],
+                        label=f"{method} ({group})")
+        ax.set_ylabel("t error, p99 (ulps)")
+        ax.set_title(titles.get(directions, directions), fontsize=9)
+    wrong_ax = axes[-1]
     for method in METHODS:
-        for group, style in (("far", "-"), ("tangent", "--")):
-            pts = sorted((r["distance_ratio"], r) for r in rows if r["method"] == method and r["group"] == group)
+        for directions, style in zip(shown, ("-", ":")):
+            pts = sorted((r["distance_ratio"], r) for r in rows if r["method"] == method and r["group"] == "far"
+                         and r.get("directions", "unit") == directions)
             if not pts:
                 continue
-            x = [p[0] for p in pts]
-            err = [max(p[1]["t_ulps"]["p99"], FLOOR) for p in pts]
             wrong = [max((p[1]["false_hits"] + p[1]["false_misses"]) / max(1, p[1]["rays"] - p[1]["undecidable"]),
                          FLOOR / 10) for p in pts]
-            label = f"{method} ({group})"
-            axes[0].plot(x, err, style, marker=MARKERS[method], color=METHOD_COLOURS[method], label=label)
-            axes[1].plot(x, wrong, style, marker=MARKERS[method], color=METHOD_COLOURS[method], label=label)
-    far = sorted((r["distance_ratio"], r) for r in rows if r["method"] == "stable" and r["group"] == "far")
-    axes[1].plot([p[0] for p in far], [max(p[1]["undecidable"] / p[1]["rays"], FLOOR / 10) for p in far], ":",
-                 color="k", label="undecidable by the inputs (far)")
-    axes[0].set_ylabel("t error, p99 (ulps)")
-    axes[1].set_ylabel("misjudged hit/miss, fraction of decidable rays")
+            wrong_ax.plot([p[0] for p in pts], wrong, style, marker=MARKERS[method], color=METHOD_COLOURS[method],
+                          label=f"{method} (far, {directions})")
+    far = sorted((r["distance_ratio"], r) for r in rows if r["method"] == rows[0]["method"] and r["group"] == "far"
+                 and r.get("directions", "unit") == shown[0])
+    wrong_ax.plot([p[0] for p in far], [max(p[1]["undecidable"] / p[1]["rays"], FLOOR / 10) for p in far], "-.",
+                  color="k", label="undecidable by the inputs (far)")
+    wrong_ax.set_ylabel("misjudged hit/miss, fraction of decidable rays")
     for ax in axes:
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("distance / radius")
         ax.axvline(4096, color="k", alpha=0.2)
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=7)
-    axes[1].legend(fontsize=7)
+        ax.legend(fontsize=7)
     fig.suptitle(f"raypack: error against distance / radius ({isa}; zeros drawn at the floor)", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
