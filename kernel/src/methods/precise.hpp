@@ -98,7 +98,9 @@ struct PreciseMethod {
   template <class D>
   RAYPACK_HOT_INLINE static D inverse_length2(const D& a) {
     using xsimd::abs;
-    return select(abs(D(1.0) - a) < D(0x1p-20), D(2.0) - a, D(1.0) / a);
+    const auto near_one = abs(D(1.0) - a) < D(0x1p-20);
+    if (all(near_one)) return D(2.0) - a;  // no division for packets of unit rays
+    return select(near_one, D(2.0) - a, D(1.0) / a);
   }
 
   /// What the double test needs from the origin and the sphere: f = o - c,
