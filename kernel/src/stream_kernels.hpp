@@ -26,7 +26,7 @@ namespace raypack::RAYPACK_ISA {
 ///   scales exactly by m.)
 template <class Lane>
 struct StreamPacket {
-  RayPacket<Lane> caller, unit;
+  RayPacket<Lane> caller, unit;  ///< caller: only when load_stream_packet is asked for it
   Lane scale;   ///< m: the caller's t is the caller packet's t times m
   Lane length;  ///< |d·m| in float: the caller packet's t is the unit packet's over it
   Lane tnear, tfar;
@@ -54,8 +54,9 @@ inline void power_of_two_scale(const xsimd::batch<float, A>& length2, xsimd::bat
 }
 
 /// Loads rays [i, i + n) (n <= width); the tail packet is padded with lanes
-/// that can never hit.
-template <class Lane>
+/// that can never hit. Without kCaller only the unit packet is made (from d
+/// itself: the same floats), and m is 1.
+template <class Lane, bool kCaller>
 inline StreamPacket<Lane> load_stream_packet(const RayStream& rays, std::size_t i, std::size_t n) {
   constexpr std::size_t W = kWidth<Lane>;
   const float* src[8] = {rays.org_x, rays.org_y, rays.org_z, rays.dir_x,
@@ -74,26 +75,30 @@ inline StreamPacket<Lane> load_stream_packet(const RayStream& rays, std::size_t 
     }
   }
   using xsimd::sqrt;
-  // |d|² lies in [1e-36, 1e36] (valid_rays), so m and 1/m are normal floats.
-  const Vec3<Lane> raw = {v[3], v[4], v[5]};
-  Lane scale, inv_scale;
-  power_of_two_scale(dot(raw, raw), &scale, &inv_scale);
-  const Vec3<Lane> d = raw * scale;
-  const Lane length = sqrt(dot(d, d));
-  const Lane tnear = v[6] * inv_scale, tfar = v[7] * inv_scale;
   // The kernels' tmax is exclusive; the stream's tfar is inclusive. A range
   // the caller gave empty (tnear > tfar) stays empty: scaled, the two could
   // round together (a denormal tnear over tfar = 0 both become 0).
   const Lane inf(std::numeric_limits<float>::infinity());
   const MaskOf<Lane> empty = lanes_not(v[6] <= v[7]);
   const Vec3<Lane> org = {v[0], v[1], v[2]};
-  return {{org, d, select(empty, inf, tnear), select(empty, -inf, next_up(tfar))},
-          {org, {d.x / length, d.y / length, d.z / length}, select(empty, inf, tnear * length),
-           select(empty, -inf, next_up(tfar * length))},
-          scale,
-          length,
-          v[6],
-          v[7]};
+  const Vec3<Lane> raw = {v[3], v[4], v[5]};
+  StreamPacket<Lane> p;
+  p.tnear = v[6], p.tfar = v[7];
+  Vec3<Lane> d = raw;
+  Lane tnear = v[6], tfar = v[7];
+  p.scale = Lane(1.f);
+  if constexpr (kCaller) {
+    // |d|² lies in [1e-36, 1e36] (valid_rays), so m and 1/m are normal floats.
+    Lane inv_scale;
+    power_of_two_scale(dot(raw, raw), &p.scale, &inv_scale);
+    d = raw * p.scale;
+    tnear = tnear * inv_scale, tfar = tfar * inv_scale;
+    p.caller = {org, d, select(empty, inf, tnear), select(empty, -inf, next_up(tfar))};
+  }
+  p.length = sqrt(dot(d, d));
+  p.unit = {org, {d.x / p.length, d.y / p.length, d.z / p.length}, select(empty, inf, tnear * p.length),
+            select(empty, -inf, next_up(tfar * p.length))};
+  return p;
 }
 
 /// A hit's t in the caller's units from the caller packet's t (times m,
@@ -184,7 +189,7 @@ inline void intersect_stream(const detail::SceneView& scene, const detail::Share
   const Lane inf(std::numeric_limits<float>::infinity());
   for (std::size_t i = begin; i < end; i += W) {
     const std::size_t n = std::min(W, end - i);
-    const StreamPacket<Lane> packet = load_stream_packet<Lane>(rays, i, n);
+    const StreamPacket<Lane> packet = load_stream_packet<Lane, kCaller || Method::kRefinesInDouble>(rays, i, n);
     const RayPacket<Lane>& ray = kCaller ? packet.caller : packet.unit;
     HitPacket<Lane> hit = no_hit(ray);
     if (shared != nullptr && (!kCaller || caller_directions_unit(packet))) {
@@ -227,7 +232,7 @@ inline void occluded_stream(const detail::SceneView& scene, std::size_t begin, s
   constexpr std::size_t W = kWidth<Lane>;
   for (std::size_t i = begin; i < end; i += W) {
     const std::size_t n = std::min(W, end - i);
-    const StreamPacket<Lane> packet = load_stream_packet<Lane>(rays, i, n);
+    const StreamPacket<Lane> packet = load_stream_packet<Lane, Method::kTracesCallerRay>(rays, i, n);
     const MaskOf<Lane> blocked =
         trace_occluded<Method>(scene, Method::kTracesCallerRay ? packet.caller : packet.unit);
     alignas(64) float flags[W];
