@@ -26,6 +26,7 @@ add_library(raypack ${RAYPACK_LIBRARY_TYPE}
   src/shadow/grid.cpp
   src/render.cpp
   src/stream.cpp
+  src/stream/chunks.cpp
   src/dispatch.cpp
   src/raypack.cpp
   src/isa/scalar.cpp

@@ -20,6 +20,10 @@ static_assert(int(RP_METHOD_STABLE) == int(raypack::Method::Stable) &&
               int(RP_METHOD_NAIVE) == int(raypack::Method::Naive) &&
               int(RP_METHOD_GEOMETRIC) == int(raypack::Method::Geometric) &&
               int(RP_METHOD_PRECISE) == int(raypack::Method::Precise));
+static_assert(int(RP_ACCEL_AUTO) == int(raypack::Accel::Auto) && int(RP_ACCEL_BRUTE) == int(raypack::Accel::Brute) &&
+              int(RP_ACCEL_BVH) == int(raypack::Accel::Bvh));
+static_assert(int(RP_SHADING_LAMBERT) == int(raypack::Shading::Lambert) &&
+              int(RP_SHADING_FACING) == int(raypack::Shading::Facing));
 static_assert(sizeof(RPrays) == sizeof(raypack::RayStream) && sizeof(RPhits) == sizeof(raypack::HitStream));
 
 /// The handle: the C++ scene, a lock that serialises filling it, and the
@@ -83,6 +87,10 @@ RPstatus null_argument(const char* call, const char* name) {
   return fail(RP_ERROR_INVALID_ARGUMENT, call, message);
 }
 
+constexpr const char* kIsaValues = "RP_ISA_AUTO (0), RP_ISA_SCALAR, RP_ISA_AVX2, RP_ISA_AVX512 (3)";
+constexpr const char* kMethodValues =
+    "RP_METHOD_STABLE (0), RP_METHOD_NAIVE, RP_METHOD_GEOMETRIC, RP_METHOD_PRECISE (3)";
+
 RPstatus bad_enum(const char* call, const char* name, int value, const char* valid) {
   char message[192];
   std::snprintf(message, sizeof message, "%s is %d (must be one of %s)", name, value, valid);
@@ -104,13 +112,56 @@ RPstatus fill_scene(const char* call, RPscene scene, Fill&& fill) {
 RPstatus check_traceable(const char* call, RPscene scene, RPisa isa, RPmethod method) {
   if (scene == nullptr) return null_argument(call, "scene");
   if (int(isa) < int(RP_ISA_AUTO) || int(isa) > int(RP_ISA_AVX512))
-    return bad_enum(call, "isa", int(isa), "RP_ISA_AUTO (0), RP_ISA_SCALAR, RP_ISA_AVX2, RP_ISA_AVX512 (3)");
+    return bad_enum(call, "isa", int(isa), kIsaValues);
   if (int(method) < int(RP_METHOD_STABLE) || int(method) > int(RP_METHOD_PRECISE))
-    return bad_enum(call, "method", int(method),
-                    "RP_METHOD_STABLE (0), RP_METHOD_NAIVE, RP_METHOD_GEOMETRIC, RP_METHOD_PRECISE (3)");
+    return bad_enum(call, "method", int(method), kMethodValues);
   if (!scene->committed.load(std::memory_order_acquire))
     return fail(RP_ERROR_NOT_COMMITTED, call, "scene is not committed (call rp_scene_commit first)");
   return RP_OK;
+}
+
+/// Checks an RPoptions field by field (each message names options.<field>
+/// and its value) and turns it into the C++ options.
+RPstatus options_of(const char* call, const RPoptions* o, raypack::Options* out) {
+  if (o == nullptr) return null_argument(call, "options");
+  if (int(o->isa) < int(RP_ISA_AUTO) || int(o->isa) > int(RP_ISA_AVX512))
+    return bad_enum(call, "options.isa", int(o->isa), kIsaValues);
+  if (int(o->method) < int(RP_METHOD_STABLE) || int(o->method) > int(RP_METHOD_PRECISE))
+    return bad_enum(call, "options.method", int(o->method), kMethodValues);
+  if (int(o->accel) < int(RP_ACCEL_AUTO) || int(o->accel) > int(RP_ACCEL_BVH))
+    return bad_enum(call, "options.accel", int(o->accel), "RP_ACCEL_AUTO (0), RP_ACCEL_BRUTE, RP_ACCEL_BVH (2)");
+  if (int(o->shading) < int(RP_SHADING_LAMBERT) || int(o->shading) > int(RP_SHADING_FACING))
+    return bad_enum(call, "options.shading", int(o->shading), "RP_SHADING_LAMBERT (0), RP_SHADING_FACING (1)");
+  if (o->shadows != 0 && o->shadows != 1) {
+    char message[96];
+    std::snprintf(message, sizeof message, "options.shadows is %d (must be 0 or 1)", o->shadows);
+    return fail(RP_ERROR_INVALID_ARGUMENT, call, message);
+  }
+  out->isa = raypack::Isa(int(o->isa));
+  out->method = raypack::Method(int(o->method));
+  out->accel = raypack::Accel(int(o->accel));
+  out->threads = unsigned(o->threads);
+  out->shading = raypack::Shading(int(o->shading));
+  out->shadows = o->shadows == 1;
+  return RP_OK;
+}
+
+/// The scene checks of the *_with calls (the options carry ISA and method).
+RPstatus check_committed(const char* call, RPscene scene) {
+  if (scene == nullptr) return null_argument(call, "scene");
+  if (!scene->committed.load(std::memory_order_acquire))
+    return fail(RP_ERROR_NOT_COMMITTED, call, "scene is not committed (call rp_scene_commit first)");
+  return RP_OK;
+}
+
+raypack::Camera camera_of(const RPcamera& camera) {
+  raypack::Camera cam;
+  for (int k = 0; k < 3; ++k)
+    cam.pos[k] = camera.pos[k], cam.look_at[k] = camera.look_at[k], cam.up[k] = camera.up[k];
+  cam.vfov_deg = camera.vfov_deg;
+  cam.width = camera.width;
+  cam.height = camera.height;
+  return cam;
 }
 
 raypack::RayStream stream_of(const RPrays& r) {
@@ -216,12 +267,7 @@ RPstatus rp_render(RPscene scene, const RPcamera* camera, RPisa isa, RPmethod me
       std::snprintf(message, sizeof message, "threads is %d (must be >= 0; 0 means all cores)", threads);
       return fail(RP_ERROR_INVALID_ARGUMENT, kCall, message);
     }
-    raypack::Camera cam;
-    for (int k = 0; k < 3; ++k)
-      cam.pos[k] = camera->pos[k], cam.look_at[k] = camera->look_at[k], cam.up[k] = camera->up[k];
-    cam.vfov_deg = camera->vfov_deg;
-    cam.width = camera->width;
-    cam.height = camera->height;
+    const raypack::Camera cam = camera_of(*camera);
     raypack::RenderOptions options;
     options.isa = raypack::Isa(isa);
     options.method = raypack::Method(method);
@@ -229,6 +275,56 @@ RPstatus rp_render(RPscene scene, const RPcamera* camera, RPisa isa, RPmethod me
     options.shadows = shadows != 0;
     options.threads = unsigned(threads);
     return report(raypack::render(scene->scene, cam, options, rgb), kCall, "render", RP_ERROR_NOT_COMMITTED);
+  });
+}
+
+void rp_options_init(RPoptions* options) {
+  if (options == nullptr) return;
+  options->isa = RP_ISA_AUTO;
+  options->method = RP_METHOD_STABLE;
+  options->accel = RP_ACCEL_AUTO;
+  options->threads = 0;
+  options->shading = RP_SHADING_LAMBERT;
+  options->shadows = 1;
+}
+
+RPstatus rp_intersect_with(RPscene scene, const RPoptions* options, size_t count, const RPrays* rays,
+                           RPhits* hits) {
+  constexpr const char* kCall = "rp_intersect_with";
+  return guarded(kCall, [&] {
+    raypack::Options o;
+    if (RPstatus s = options_of(kCall, options, &o); s != RP_OK) return s;
+    if (RPstatus s = check_committed(kCall, scene); s != RP_OK) return s;
+    if (rays == nullptr) return null_argument(kCall, "rays");
+    if (hits == nullptr) return null_argument(kCall, "hits");
+    const raypack::HitStream out{hits->t, hits->sphere, hits->ng_x, hits->ng_y, hits->ng_z};
+    return report(raypack::intersect(scene->scene, o, count, stream_of(*rays), out), kCall, "intersect",
+                  RP_ERROR_NOT_COMMITTED);
+  });
+}
+
+RPstatus rp_occluded_with(RPscene scene, const RPoptions* options, size_t count, const RPrays* rays,
+                          uint8_t* occluded) {
+  constexpr const char* kCall = "rp_occluded_with";
+  return guarded(kCall, [&] {
+    raypack::Options o;
+    if (RPstatus s = options_of(kCall, options, &o); s != RP_OK) return s;
+    if (RPstatus s = check_committed(kCall, scene); s != RP_OK) return s;
+    if (rays == nullptr) return null_argument(kCall, "rays");
+    return report(raypack::occluded(scene->scene, o, count, stream_of(*rays), occluded), kCall, "occluded",
+                  RP_ERROR_NOT_COMMITTED);
+  });
+}
+
+RPstatus rp_render_with(RPscene scene, const RPcamera* camera, const RPoptions* options, float* rgb) {
+  constexpr const char* kCall = "rp_render_with";
+  return guarded(kCall, [&] {
+    raypack::Options o;
+    if (RPstatus s = options_of(kCall, options, &o); s != RP_OK) return s;
+    if (RPstatus s = check_committed(kCall, scene); s != RP_OK) return s;
+    if (camera == nullptr) return null_argument(kCall, "camera");
+    return report(raypack::render(scene->scene, camera_of(*camera), o, rgb), kCall, "render",
+                  RP_ERROR_NOT_COMMITTED);
   });
 }
 

@@ -1,11 +1,13 @@
-// The ray-stream API: checks caller rays, then runs the chosen ISA's stream
-// kernels, which cut them into packets.
+// The ray-stream API: checks caller rays, then cuts the stream into chunks
+// for the worker threads (stream/chunks.hpp), each traced by the chosen ISA's
+// stream kernels, which cut it into packets.
 #include <cmath>
 #include <new>
 #include <sstream>
 #include <vector>
 
 #include "dispatch.hpp"
+#include "stream/chunks.hpp"
 
 namespace raypack {
 namespace {
@@ -52,30 +54,49 @@ Status prepare(const char* call, const Scene& scene, Isa isa, Method method, std
 /// constants the renderer uses for camera rays (building them costs O(spheres)).
 constexpr std::size_t kSharedOriginMinRays = 64;
 
-Status check_accel(const char* call, Accel accel) {
-  if (int(accel) < 0 || int(accel) > int(Accel::Bvh))
-    return invalid(std::string(call) + ": accel " + std::to_string(int(accel)) + " is unknown");
+Status check_options(const char* call, const Options& options) {
+  if (int(options.accel) < 0 || int(options.accel) > int(Accel::Bvh))
+    return invalid(std::string(call) + ": accel " + std::to_string(int(options.accel)) + " is unknown");
+  if (int(options.isa) < 0 || int(options.isa) > int(Isa::Avx512))
+    return invalid(std::string(call) + ": isa " + std::to_string(int(options.isa)) + " is unknown");
   return {};
+}
+
+Options one_thread(Isa isa, Method method, Accel accel) {
+  Options o;
+  o.isa = isa, o.method = method, o.accel = accel, o.threads = 1;
+  return o;
 }
 
 }  // namespace
 
 Status intersect(const Scene& scene, Isa isa, Method method, std::size_t count,
                  const RayStream& rays, const HitStream& hits) {
-  return intersect(scene, isa, method, Accel::Auto, count, rays, hits);
+  return intersect(scene, one_thread(isa, method, Accel::Auto), count, rays, hits);
 }
 
 Status occluded(const Scene& scene, Isa isa, Method method, std::size_t count,
                 const RayStream& rays, uint8_t* occluded) {
-  return raypack::occluded(scene, isa, method, Accel::Auto, count, rays, occluded);
+  return raypack::occluded(scene, one_thread(isa, method, Accel::Auto), count, rays, occluded);
 }
 
 Status intersect(const Scene& scene, Isa isa, Method method, Accel accel, std::size_t count,
                  const RayStream& rays, const HitStream& hits) {
-  if (Status s = check_accel("intersect", accel); !s.ok()) return s;
+  return intersect(scene, one_thread(isa, method, accel), count, rays, hits);
+}
+
+Status occluded(const Scene& scene, Isa isa, Method method, Accel accel, std::size_t count,
+                const RayStream& rays, uint8_t* occluded) {
+  return raypack::occluded(scene, one_thread(isa, method, accel), count, rays, occluded);
+}
+
+Status intersect(const Scene& scene, const Options& options, std::size_t count, const RayStream& rays,
+                 const HitStream& hits) {
+  if (Status s = check_options("intersect", options); !s.ok()) return s;
+  const Method method = options.method;
   Isa chosen;
   bool shared_origin = false;
-  if (Status s = prepare("intersect", scene, isa, method, count, &rays, &chosen, &shared_origin); !s.ok())
+  if (Status s = prepare("intersect", scene, options.isa, method, count, &rays, &chosen, &shared_origin); !s.ok())
     return s;
   if (hits.t == nullptr) return invalid("intersect: hits.t is null");
   if (hits.sphere == nullptr) return invalid("intersect: hits.sphere is null");
@@ -83,7 +104,7 @@ Status intersect(const Scene& scene, Isa isa, Method method, Accel accel, std::s
   if (normals != 0 && normals != 3)
     return invalid("intersect: hits.ng_x, ng_y and ng_z must be all null or all set");
   if (count == 0) return {};
-  const detail::SceneView view = detail::view_of(scene.data(), accel, chosen, detail::Workload::Stream);
+  const detail::SceneView view = detail::view_of(scene.data(), options.accel, chosen, detail::Workload::Stream);
   detail::SharedOriginStorage storage;
   detail::SharedOriginSpheres spheres;
   const detail::SharedOriginSpheres* shared = nullptr;
@@ -96,20 +117,30 @@ Status intersect(const Scene& scene, Isa isa, Method method, Accel accel, std::s
       // Without the constants the stream is traced the general way.
     }
   }
-  detail::kernels(chosen).intersect_stream(view, method, shared, 0, count, rays, hits);
+  const detail::IsaKernels& k = detail::kernels(chosen);
+  detail::for_stream_chunks(count, detail::stream_threads(count, options.threads),
+                            [&](std::size_t b, std::size_t e, unsigned) {
+                              k.intersect_stream(view, method, shared, b, e, rays, hits);
+                            });
   return {};
 }
 
-Status occluded(const Scene& scene, Isa isa, Method method, Accel accel, std::size_t count,
-                const RayStream& rays, uint8_t* occluded) {
-  if (Status s = check_accel("occluded", accel); !s.ok()) return s;
+Status occluded(const Scene& scene, const Options& options, std::size_t count, const RayStream& rays,
+                uint8_t* occluded) {
+  if (Status s = check_options("occluded", options); !s.ok()) return s;
+  const Method method = options.method;
   Isa chosen;
   bool shared_origin = false;
-  if (Status s = prepare("occluded", scene, isa, method, count, &rays, &chosen, &shared_origin); !s.ok())
+  if (Status s = prepare("occluded", scene, options.isa, method, count, &rays, &chosen, &shared_origin); !s.ok())
     return s;
   if (occluded == nullptr) return invalid("occluded: occluded is null");
   if (count == 0) return {};
-  detail::kernels(chosen).occluded_stream(detail::view_of(scene.data(), accel, chosen, detail::Workload::Stream), method, 0, count, rays, occluded);
+  const detail::SceneView view = detail::view_of(scene.data(), options.accel, chosen, detail::Workload::Stream);
+  const detail::IsaKernels& k = detail::kernels(chosen);
+  detail::for_stream_chunks(count, detail::stream_threads(count, options.threads),
+                            [&](std::size_t b, std::size_t e, unsigned) {
+                              k.occluded_stream(view, method, b, e, rays, occluded);
+                            });
   return {};
 }
 

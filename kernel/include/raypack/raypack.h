@@ -57,6 +57,22 @@ typedef RP_ENUM(RPmethod) {
   RP_METHOD_PRECISE = 3
 } RPmethod;
 
+/** Acceleration structure. AUTO uses the BVH above a measured sphere count
+ *  (brute force is faster for a handful of spheres); BRUTE and BVH force one.
+ *  Both give bit-identical answers. */
+typedef RP_ENUM(RPaccel) {
+  RP_ACCEL_AUTO = 0,
+  RP_ACCEL_BRUTE = 1,
+  RP_ACCEL_BVH = 2
+} RPaccel;
+
+/** Surface shading of rp_render_with: Lambert (albedo / pi * intensity *
+ *  colour * max(0, N.L), summed over lights) or the facing ratio max(0, -N.D). */
+typedef RP_ENUM(RPshading) {
+  RP_SHADING_LAMBERT = 0,
+  RP_SHADING_FACING = 1
+} RPshading;
+
 /** Result of every fallible call; rp_last_error() has the details. */
 typedef RP_ENUM(RPstatus) {
   RP_OK = 0,
@@ -106,6 +122,21 @@ typedef struct RPcamera {
   uint32_t height;
 } RPcamera;
 
+/** How the *_with calls run. Fill it with rp_options_init() and change the
+ *  fields wanted, so fields added later get their defaults. The stream calls
+ *  read isa, method, accel and threads; rp_render_with reads them all.
+ *  threads: 0 uses every core; any other value is the most threads the call
+ *  uses (a short stream runs on fewer). Answers and images are bit-identical
+ *  for every thread count. shadows is 0 or 1. */
+typedef struct RPoptions {
+  RPisa isa;
+  RPmethod method;
+  RPaccel accel;
+  uint32_t threads;
+  RPshading shading;
+  int shadows;
+} RPoptions;
+
 /** A new empty scene, or NULL when out of memory (see rp_last_error()). */
 RP_API RPscene rp_scene_new(void);
 /** Frees the scene; NULL is ignored. */
@@ -128,7 +159,9 @@ RP_API RPstatus rp_scene_set_background(RPscene scene, float r, float g, float b
 RP_API RPstatus rp_scene_commit(RPscene scene);
 
 /** Nearest hit with t in [tnear, tfar] for each of `count` rays, in any order
- *  and any number (0 is fine). Among equal t the lowest sphere index wins. */
+ *  and any number (0 is fine), on the calling thread (rp_intersect_with
+ *  takes a thread count). Among equal t the lowest sphere index wins. A ray
+ *  whose range is empty (tnear > tfar) misses. */
 RP_API RPstatus rp_intersect(RPscene scene, RPisa isa, RPmethod method, size_t count,
                              const RPrays* rays, RPhits* hits);
 /** occluded[i] = 1 where any sphere lies in [tnear, tfar] of ray i, else 0. */
@@ -140,6 +173,23 @@ RP_API RPstatus rp_occluded(RPscene scene, RPisa isa, RPmethod method, size_t co
  *  depend on the thread count or the ISA. */
 RP_API RPstatus rp_render(RPscene scene, const RPcamera* camera, RPisa isa, RPmethod method,
                           int shadows, int threads, float* rgb);
+
+/** Sets RP_ISA_AUTO, RP_METHOD_STABLE, RP_ACCEL_AUTO, threads 0 (every
+ *  core), RP_SHADING_LAMBERT, shadows 1. NULL is ignored. */
+RP_API void rp_options_init(RPoptions* options);
+/** rp_intersect with the options' ISA, method, acceleration structure and
+ *  threads (the stream is cut into chunks traced on the library's worker
+ *  threads; every ray gets the same answer as on one thread). A NULL options,
+ *  an unknown enum value or shadows other than 0 or 1 is
+ *  RP_ERROR_INVALID_ARGUMENT, and rp_last_error() names the field and value. */
+RP_API RPstatus rp_intersect_with(RPscene scene, const RPoptions* options, size_t count, const RPrays* rays,
+                                  RPhits* hits);
+/** rp_occluded with the options, as rp_intersect_with. */
+RP_API RPstatus rp_occluded_with(RPscene scene, const RPoptions* options, size_t count, const RPrays* rays,
+                                 uint8_t* occluded);
+/** rp_render with every option: ISA, method, acceleration structure, threads,
+ *  shading and shadows. */
+RP_API RPstatus rp_render_with(RPscene scene, const RPcamera* camera, const RPoptions* options, float* rgb);
 
 /** A short, static description of a status ("invalid argument", ...). */
 RP_API const char* rp_status_message(RPstatus status);

@@ -123,14 +123,20 @@ class Scene {
   std::unique_ptr<detail::SceneData> data_;
 };
 
+/// How render and the options overloads of intersect and occluded run (the
+/// C API's RPoptions; also called Options). The stream calls read isa,
+/// method, accel and threads.
 struct RenderOptions {
   Isa isa = Isa::Auto;
   Method method = Method::Stable;
   Shading shading = Shading::Lambert;
-  bool shadows = true;   ///< one occlusion ray per shaded point and light
-  unsigned threads = 0;  ///< 0: all cores
+  bool shadows = true;   ///< one occlusion ray per shaded point and light (render)
+  unsigned threads = 0;  ///< 0: all cores; results are the same for any count
   Accel accel = Accel::Auto;
 };
+/// The options of every call; the same struct (its first name is kept for
+/// the library's binary interface).
+using Options = RenderOptions;
 
 struct RenderStats {
   uint64_t primary_rays = 0;
@@ -177,6 +183,15 @@ Status intersect(const Scene& scene, Isa isa, Method method, Accel accel, std::s
                  const RayStream& rays, const HitStream& hits);
 Status occluded(const Scene& scene, Isa isa, Method method, Accel accel, std::size_t count,
                 const RayStream& rays, uint8_t* occluded);
+
+/// Nearest hits on up to options.threads threads (0: all cores): the stream
+/// is cut into chunks traced on the library's worker threads. Every ray gets
+/// the same sphere and t bits as on one thread, whatever the count and split.
+Status intersect(const Scene& scene, const Options& options, std::size_t count, const RayStream& rays,
+                 const HitStream& hits);
+/// Occlusion on up to options.threads threads, as the intersect overload above.
+Status occluded(const Scene& scene, const Options& options, std::size_t count, const RayStream& rays,
+                uint8_t* occluded);
 
 /// True if the CPU and OS can run the path (Auto and Scalar always).
 bool isa_supported(Isa isa);
