@@ -12,6 +12,7 @@ add_executable(raypack_bench
   families.cpp
   families_raypack.cpp
   families_baselines.cpp
+  families_streams.cpp
   baselines/textbook.cpp)
 target_link_libraries(raypack_bench PRIVATE raypack_tooling benchmark::benchmark Threads::Threads)
 target_compile_options(raypack_bench PRIVATE -Wall -Wextra)

@@ -14,6 +14,8 @@ namespace raypack::bench {
 
 void register_raypack_families();
 void register_baseline_families();
+/// Incoherent and camera ray streams, raypack and Embree (families_streams.cpp).
+void register_stream_families();
 
 /// An entry that appears in the output as skipped with `why` (never dropped silently).
 void register_skipped(const std::string& name, const std::string& why);

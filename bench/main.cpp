@@ -87,6 +87,7 @@ int main(int argc, char** argv) {
   add_context(suite_name);
   raypack::bench::register_raypack_families();
   raypack::bench::register_baseline_families();
+  raypack::bench::register_stream_families();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -95,7 +95,8 @@ struct EmbreeScene::Impl {
   template <int N>
   void render_tile(const RayArrays& primary, const Tile& tile, Image* image, uint64_t& shadow_rays) const;
   template <int N>
-  void intersect(const RayArrays& rays, std::size_t begin, std::size_t end, float* t, int32_t* sphere) const;
+  void intersect(const RayArrays& rays, std::size_t begin, std::size_t end, float* t, int32_t* sphere,
+                 bool coherent) const;
   template <int N>
   void occluded(const RayArrays& rays, std::size_t begin, std::size_t end, uint8_t* out) const;
 };
@@ -224,12 +225,12 @@ void EmbreeScene::Impl::render_tile(const RayArrays& primary, const Tile& tile, 
 
 template <int N>
 void EmbreeScene::Impl::intersect(const RayArrays& rays, std::size_t begin, std::size_t end, float* t,
-                                  int32_t* sphere) const {
+                                  int32_t* sphere, bool coherent) const {
   alignas(64) RTCRayHitNt<N> rh;
   alignas(64) int valid[N];
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  if (coherent) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   for (std::size_t i = begin; i < end; i += N) {
     for (int k = 0; k < N; ++k) {
       const bool real = i + k < end;
@@ -282,11 +283,11 @@ FrameStats EmbreeScene::render(Api api, const RayArrays& primary, unsigned threa
 }
 
 void EmbreeScene::intersect(Api api, const RayArrays& rays, std::size_t begin, std::size_t end, float* t,
-                            int32_t* sphere) const {
+                            int32_t* sphere, bool coherent) const {
   switch (api) {
-    case Api::One: impl_->intersect<1>(rays, begin, end, t, sphere); break;
-    case Api::Eight: impl_->intersect<8>(rays, begin, end, t, sphere); break;
-    case Api::Sixteen: impl_->intersect<16>(rays, begin, end, t, sphere); break;
+    case Api::One: impl_->intersect<1>(rays, begin, end, t, sphere, coherent); break;
+    case Api::Eight: impl_->intersect<8>(rays, begin, end, t, sphere, coherent); break;
+    case Api::Sixteen: impl_->intersect<16>(rays, begin, end, t, sphere, coherent); break;
   }
 }
 

@@ -31,8 +31,10 @@ class EmbreeScene {
   /// 4x4 (16) pixel blocks as raypack's do.
   FrameStats render(Api api, const RayArrays& primary, unsigned threads, Image* image) const;
   /// Nearest hit of rays [begin, end): t (inf for a miss) and sphere index (-1).
+  /// `coherent` sets RTC_INTERSECT_CONTEXT_FLAG_COHERENT (camera rays), else
+  /// the context is Embree's default, incoherent (bounce and random rays).
   void intersect(Api api, const RayArrays& rays, std::size_t begin, std::size_t end, float* t,
-                 int32_t* sphere) const;
+                 int32_t* sphere, bool coherent = true) const;
   /// occluded[i] = 1 if rays[i] hits anything in [tnear, tfar].
   void occluded(Api api, const RayArrays& rays, std::size_t begin, std::size_t end, uint8_t* out) const;
 
