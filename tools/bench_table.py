@@ -184,6 +184,47 @@ def print_targets(results, out=sys.stdout):
                  ratio(rate(got[1]) if got else None, rate(one)), 1.9)
 
 
+STREAM_FAMILIES = [
+    ("bounce", "diffuse bounce from each primary hit (nearest hit)"),
+    ("ao", "ambient-occlusion ray of length 2 from each hit (any hit)"),
+    ("random", "uniformly random rays through the scene box (nearest hit)"),
+    ("camera-stream", "the camera rays through intersect with options (nearest hit)"),
+]
+
+
+def print_streams(results, out=sys.stdout):
+    """Caller ray streams (bench/families_streams.cpp): raypack's best path
+    against Embree's best API per family, size and thread count, and each
+    path's all-core over one-thread ratio."""
+    rows = []
+    for family, title in STREAM_FAMILIES:
+        keys = sorted((k for k in results if k[0] == family), key=lambda k: (scene_key(k[1]), k[2]))
+        for _, scene, threads in keys:
+            group = results[(family, scene, threads)]
+            paths = [p for p in group if p.startswith("raypack ")]
+            if not paths:
+                continue
+            best = max(paths, key=lambda p: rate(group[p]))
+            emb = embree_best(group)
+            one = results.get((family, scene, 1), {})
+            emb_one = one.get(emb[0]) if emb else None
+            rows.append((family, scene, threads, best.split()[1], rate(group[best]), emb,
+                         ratio(rate(group[best]), rate(one.get(best))) if threads > 1 else None,
+                         ratio(emb[1], rate(emb_one)) if emb and threads > 1 else None))
+    if not rows:
+        return
+    print("\n== ray streams: raypack's best path over Embree's best API (Mrays/s)", file=out)
+    for family, title in STREAM_FAMILIES:
+        print(f"   {family}: {title}", file=out)
+    print(f"{'family':14s} {'scene':15s} {'thr':>3s} {'raypack path':22s} {'raypack':>8s} {'embree':>8s} "
+          f"{'api':>6s} {'x embree':>9s} {'rp x1thr':>9s} {'em x1thr':>9s}", file=out)
+    for family, scene, threads, path, r, emb, scale, emb_scale in rows:
+        print(f"{family:14s} {scene:15s} {threads:3d} {path:22s} {fmt(r / 1e6, 2):>8s} "
+              f"{fmt(emb[1] / 1e6 if emb else None, 2):>8s} {emb[0].split()[1] if emb else '-':>6s} "
+              f"{fmt(ratio(r, emb[1] if emb else None), 2):>9s} {fmt(scale, 2):>9s} {fmt(emb_scale, 2):>9s}",
+              file=out)
+
+
 def main(argv):
     if len(argv) != 2:
         print(__doc__.strip(), file=sys.stderr)
@@ -199,6 +240,7 @@ def main(argv):
           " one thread: thread CPU time, all cores: wall time")
     print_tables(results)
     print_build(results)
+    print_streams(results)
     print_targets(results)
     if skipped:
         print("\n== skipped (not run, with the reason)")

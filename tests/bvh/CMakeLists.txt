@@ -8,7 +8,8 @@ add_executable(raypack_bvh_tests
   test_bvh_build.cpp
   test_bvh_degenerate.cpp
   test_lane_helpers.cpp
-  test_shadow_grid.cpp)
+  test_shadow_grid.cpp
+  test_stream_threads.cpp)
 target_link_libraries(raypack_bvh_tests PRIVATE raypack_test_support GTest::gtest_main)
 target_compile_options(raypack_bvh_tests PRIVATE -Wall -Wextra)
 # test_bvh_build.cpp reads the built tree through Scene::data() (kernel/src/scene.hpp);

@@ -3,6 +3,8 @@
 
   rays_vs_spheres.png  rays per second against sphere count, log-log, one line
                        per path and baseline (whole render of random-N, one thread)
+  rays_vs_spheres_streams.png  the same for caller ray streams: incoherent
+                       bounce, ao and random rays and camera rays, beside Embree
   simd_speedup.png     raypack's SIMD speed-up over its scalar path, per ISA,
                        for every scene of the render and intersection families
 
@@ -82,6 +84,43 @@ def rays_vs_spheres(results, context, out_path, threads=1):
     return sum(len(v) for v in lines.values())
 
 
+def stream_panels(results, context, out_path, threads=1):
+    """Rays per second against sphere count for the caller ray streams
+    (bounce, ao, random, camera-stream): one panel each, raypack's paths and
+    Embree's APIs on the same rays."""
+    families = [f for f, _ in bench_table.STREAM_FAMILIES]
+    fig, axes = plt.subplots(1, len(families), figsize=(4.2 * len(families), 4.5), sharey=True)
+    points = 0
+    for ax, family in zip(axes, families):
+        lines = {}
+        for (fam, scene, t), group in results.items():
+            n = bench_table.sphere_count(scene)
+            if fam != family or t != threads or n is None:
+                continue
+            for path, entry in group.items():
+                lines.setdefault(path, []).append((n, entry["items_per_second"]))
+        for path in sorted(lines, key=lambda p: (p.split()[0] != "raypack", p)):
+            pts = sorted(lines[path])
+            points += len(pts)
+            impl, variant = path.split()
+            colour = COLOURS.get(variant.split(".")[0] if impl == "raypack" else variant)
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], STYLES.get(impl, "-"), color=colour, marker="o",
+                    label=path.replace(".stable.auto", ""))
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("spheres (random-N scene)")
+        ax.set_title(family, fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].set_ylabel("rays per second")
+    axes[-1].legend(fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    fig.suptitle(f"Caller ray streams (incoherent and camera), {threads} thread(s)\n"
+                 f"{context.get('cpu_model', '')}", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out_path, dpi=110)
+    plt.close(fig)
+    return points
+
+
 def simd_speedup(results, context, out_path, threads=1):
     bars = []  # (label, isa, speed-up)
     keys = sorted((k for k in results if k[2] == threads and k[0] in ("render", "intersect")),
@@ -128,6 +167,9 @@ def main(argv):
     a = os.path.join(out_dir, "rays_vs_spheres.png")
     n = rays_vs_spheres(results, context, a)
     print(f"bench_charts: wrote {a} ({n} points)")
+    c = os.path.join(out_dir, "rays_vs_spheres_streams.png")
+    n = stream_panels(results, context, c)
+    print(f"bench_charts: wrote {c} ({n} points)")
     b = os.path.join(out_dir, "simd_speedup.png")
     n = simd_speedup(results, context, b)
     print(f"bench_charts: wrote {b} ({n} bars)")
