@@ -57,8 +57,12 @@ if [ -e "$prefix/$libdir/libraypack.so" ]; then
   stray=$(nm -D --defined-only -C "$prefix/$libdir/libraypack.so" | awk '{$1=""; $2=""; sub(/^  /, ""); print}' |
           grep -vE '^(rp_|raypack::)' || true)
   [ -z "$stray" ] || fail "libraypack.so exports symbols outside the APIs: $stray"
-  for f in rp_scene_new rp_intersect rp_render rp_last_error; do
-    nm -D --defined-only "$prefix/$libdir/libraypack.so" | grep -qw "$f" || fail "libraypack.so does not export $f"
+  # Read the symbols once: with pipefail, nm | grep -q fails whenever grep
+  # exits at its first match before nm has written everything (SIGPIPE).
+  exported=$(nm -D --defined-only "$prefix/$libdir/libraypack.so")
+  for f in rp_scene_new rp_intersect rp_render rp_last_error rp_options_init rp_intersect_with rp_occluded_with \
+           rp_render_with; do
+    grep -qw "$f" <<< "$exported" || fail "libraypack.so does not export $f"
   done
 fi
 
