@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
   raypack::bench::register_raypack_families();
   raypack::bench::register_baseline_families();
   raypack::bench::register_profile_families();
+  raypack::bench::register_stream_families();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;
