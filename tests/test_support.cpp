@@ -110,15 +110,4 @@ Scene scene_of(const tools::SceneDesc& desc) {
   return scene;
 }
 
-std::vector<float> render_image(const Scene& scene, const Camera& camera, RenderOptions options) {
-  std::vector<float> rgb(std::size_t(camera.width) * camera.height * 3, -1.f);
-  RenderStats stats;
-  const Status s = render(scene, camera, options, rgb.data(), &stats);
-  EXPECT_TRUE(s.ok()) << s.message;
-  if (s.ok() && options.isa != Isa::Auto) {
-    EXPECT_EQ(stats.isa, options.isa);
-  }
-  return rgb;
-}
-
 }  // namespace raypack::testing

@@ -12,31 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "isa_paths.hpp"
 #include "raypack/raypack.hpp"
+#include "render_image.hpp"
 #include "reference/ref_intersect.hpp"
 #include "scenes/scene_desc.hpp"
 
-namespace raypack {
-/// gtest prints an ISA parameter by name ("avx2"), not as raw bytes.
-inline void PrintTo(Isa isa, std::ostream* os) { *os << isa_name(isa); }
-}  // namespace raypack
-
 namespace raypack::testing {
-
-/// The concrete paths, in the order the tests compare them (scalar first).
-inline const Isa kAllIsas[] = {Isa::Scalar, Isa::Avx2, Isa::Avx512};
-
-/// Test-name suffix for an ISA parameter ("scalar", "avx2", "avx512").
-struct IsaName {
-  std::string operator()(const ::testing::TestParamInfo<Isa>& info) const { return isa_name(info.param); }
-};
-
-/// Skips (not passes) the current test where the CPU or OS lacks the path.
-#define RAYPACK_SKIP_IF_UNSUPPORTED(isa)                                                   \
-  do {                                                                                     \
-    if (!::raypack::isa_supported(isa))                                                    \
-      GTEST_SKIP() << ::raypack::isa_name(isa) << " is not supported by this CPU/OS";      \
-  } while (0)
 
 inline uint32_t float_bits(float f) {
   uint32_t u;
@@ -94,8 +76,5 @@ DistantLight light_along(float dx, float dy, float dz, float intensity = 1.f);
 
 /// A committed raypack::Scene from a description; fails the test on error.
 Scene scene_of(const tools::SceneDesc& desc);
-
-/// Renders with the given path and options; the image has width*height*3 floats.
-std::vector<float> render_image(const Scene& scene, const Camera& camera, RenderOptions options);
 
 }  // namespace raypack::testing

@@ -5,15 +5,15 @@
 #include <cstring>
 #include <sstream>
 
-namespace raypack::hardening {
+namespace raypack::testing {
 
-void Rays::add(const QuadRay& r) {
+void Rays::add(const RefRay& r) {
   ox.push_back(r.org[0]), oy.push_back(r.org[1]), oz.push_back(r.org[2]);
   dx.push_back(r.dir[0]), dy.push_back(r.dir[1]), dz.push_back(r.dir[2]);
   tnear.push_back(r.tnear), tfar.push_back(r.tfar);
 }
 
-QuadRay Rays::at(std::size_t i) const {
+RefRay Rays::at(std::size_t i) const {
   return {{ox[i], oy[i], oz[i]}, {dx[i], dy[i], dz[i]}, tnear[i], tfar[i]};
 }
 
@@ -21,14 +21,14 @@ RayStream Rays::view() const {
   return {ox.data(), oy.data(), oz.data(), dx.data(), dy.data(), dz.data(), tnear.data(), tfar.data()};
 }
 
-QuadRay ray(float ox, float oy, float oz, float dx, float dy, float dz, float tnear, float tfar) {
+RefRay ray(float ox, float oy, float oz, float dx, float dy, float dz, float tnear, float tfar) {
   return {{ox, oy, oz}, {dx, dy, dz}, tnear, tfar};
 }
 
-QuadSphere sphere(float x, float y, float z, float r) { return {{x, y, z}, r}; }
+RefSphere sphere(float x, float y, float z, float r) { return {{x, y, z}, r}; }
 
-void build_scene(const std::vector<QuadSphere>& spheres, Scene* scene) {
-  for (const QuadSphere& s : spheres) {
+void build_scene(const std::vector<RefSphere>& spheres, Scene* scene) {
+  for (const RefSphere& s : spheres) {
     Sphere sp;
     for (int k = 0; k < 3; ++k) sp.center[k] = s.center[k];
     sp.radius = s.radius;
@@ -79,7 +79,7 @@ bool same_bits(const Traced& a, const Traced& b) {
 
 std::vector<Isa> supported_isas() {
   std::vector<Isa> out;
-  for (Isa isa : kIsas)
+  for (Isa isa : kAllIsas)
     if (isa_supported(isa)) out.push_back(isa);
   return out;
 }
@@ -92,11 +92,12 @@ namespace {
 constexpr double kSurfaceTolerance = 1e-4;
 constexpr double kClearMargin = 1e-2;
 
-std::string judge_one(const Traced& got, std::size_t i, const QuadRay& r,
-                      const std::vector<QuadSphere>& spheres, bool miss_allowed) {
+std::string judge_one(const Traced& got, std::size_t i, const RefRay& r,
+                      const std::vector<RefSphere>& spheres, bool miss_allowed) {
   std::ostringstream why;
-  long ref_index = -1;
-  const QuadHit ref = quad_nearest(r, spheres, &ref_index);
+  const reference::RefNearest ref = reference::ref_nearest(r, spheres.data(), spheres.size());
+  const long ref_index = ref.sphere;
+  const bool ref_hit = ref.sphere >= 0;
   const int32_t id = got.sphere[i];
   const bool occluded = got.occluded[i] == 1;
   if (got.occluded[i] > 1) return "occluded flag is not 0 or 1";
@@ -105,8 +106,8 @@ std::string judge_one(const Traced& got, std::size_t i, const QuadRay& r,
     if (got.nx[i] != 0.f || got.ny[i] != 0.f || got.nz[i] != 0.f) why << "miss with a non-zero normal; ";
     // Clear: the ray passes well inside the sphere and the root is well inside the range.
     const double radius = ref_index < 0 ? 0.0 : double(spheres[std::size_t(ref_index)].radius);
-    const bool clear = ref.hit && ref.margin > kClearMargin && ref.t_slack > kClearMargin * radius;
-    if (clear && !miss_allowed) why << "missed a clear hit on sphere " << ref_index << " at t = " << double(ref.t) << "; ";
+    const bool clear = ref_hit && ref.depth > kClearMargin && ref.range_slack > kClearMargin * radius;
+    if (clear && !miss_allowed) why << "missed a clear hit on sphere " << ref_index << " at t = " << ref.t << "; ";
     // The same test decides both calls, so occlusion without a nearest hit is wrong.
     if (occluded) why << "occluded although intersect found no hit; ";
     return why.str();
@@ -118,12 +119,12 @@ std::string judge_one(const Traced& got, std::size_t i, const QuadRay& r,
     const double tol = 4e-7 * std::fabs(double(t));
     if (!(t >= r.tnear - tol && t <= r.tfar + tol)) why << "t = " << t << " outside [tnear, tfar]; ";
   }
-  const double err = quad_surface_error(r, spheres[std::size_t(id)], t);
+  const double err = reference::ref_surface_error(r, spheres[std::size_t(id)], t);
   if (!(err <= kSurfaceTolerance)) why << "hit point off sphere " << id << " by " << err << " (relative); ";
-  if (ref.hit && double(ref.t) < double(t)) {
+  if (ref_hit && ref.t < double(t)) {
     // A nearer sphere exists: wrong unless the two t agree within rounding.
-    const double gap = (double(t) - double(ref.t)) / std::fmax(1e-30, std::fabs(double(t)));
-    if (gap > kSurfaceTolerance) why << "nearer hit on sphere " << ref_index << " at t = " << double(ref.t) << "; ";
+    const double gap = (double(t) - ref.t) / std::fmax(1e-30, std::fabs(double(t)));
+    if (gap > kSurfaceTolerance) why << "nearer hit on sphere " << ref_index << " at t = " << ref.t << "; ";
   }
   const double n2 = double(got.nx[i]) * got.nx[i] + double(got.ny[i]) * got.ny[i] + double(got.nz[i]) * got.nz[i];
   if (!(std::fabs(n2 - 1.0) < 1e-4))
@@ -134,18 +135,17 @@ std::string judge_one(const Traced& got, std::size_t i, const QuadRay& r,
 
 }  // namespace
 
-std::string judge(const Traced& got, std::size_t i, const QuadRay& r,
-                  const std::vector<QuadSphere>& spheres, bool miss_allowed) {
+std::string judge(const Traced& got, std::size_t i, const RefRay& r,
+                  const std::vector<RefSphere>& spheres, bool miss_allowed) {
   const std::string why = judge_one(got, i, r, spheres, miss_allowed);
   if (why.empty()) return why;
-  long ref_index = -1;
-  const QuadHit ref = quad_nearest(r, spheres, &ref_index);
+  const reference::RefNearest ref = reference::ref_nearest(r, spheres.data(), spheres.size());
   std::ostringstream s;
   s.precision(9);
   s << why << "[ray o=(" << r.org[0] << ", " << r.org[1] << ", " << r.org[2] << ") d=(" << r.dir[0] << ", "
     << r.dir[1] << ", " << r.dir[2] << ") t in [" << r.tnear << ", " << r.tfar << "]: got sphere " << got.sphere[i]
-    << " t " << got.t[i] << ", reference sphere " << ref_index << " t " << double(ref.t) << "]";
+    << " t " << got.t[i] << ", reference sphere " << ref.sphere << " t " << ref.t << "]";
   return s.str();
 }
 
-}  // namespace raypack::hardening
+}  // namespace raypack::testing

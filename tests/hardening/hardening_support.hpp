@@ -1,6 +1,6 @@
 // Helpers of the hardening tests: one ray stream traced on every path and
 // method, results compared bit for bit across paths and judged against the
-// __float128 reference ("a miss or a right hit, never a wrong hit").
+// __float128 reference (tests/reference_quad) ("a miss or a right hit, never a wrong hit").
 #pragma once
 
 #include <gtest/gtest.h>
@@ -10,21 +10,25 @@
 #include <string>
 #include <vector>
 
-#include "quad_reference.hpp"
+#include "isa_paths.hpp"
+#include "quad_sphere.hpp"
 #include "raypack/raypack.hpp"
+#include "render_image.hpp"
 
-namespace raypack::hardening {
+namespace raypack::testing {
+
+using reference::RefRay;
+using reference::RefSphere;
 
 inline constexpr float kInf = std::numeric_limits<float>::infinity();
 inline constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-inline const Isa kIsas[] = {Isa::Scalar, Isa::Avx2, Isa::Avx512};
 inline const Method kMethods[] = {Method::Stable, Method::Naive, Method::Geometric, Method::Precise};
 
 /// Rays as owned SoA arrays.
 struct Rays {
   std::vector<float> ox, oy, oz, dx, dy, dz, tnear, tfar;
-  void add(const QuadRay& r);
-  QuadRay at(std::size_t i) const;
+  void add(const RefRay& r);
+  RefRay at(std::size_t i) const;
   std::size_t size() const { return ox.size(); }
   RayStream view() const;
 };
@@ -36,12 +40,12 @@ struct Traced {
   std::vector<uint8_t> occluded;
 };
 
-QuadRay ray(float ox, float oy, float oz, float dx, float dy, float dz, float tnear = 0.f,
+RefRay ray(float ox, float oy, float oz, float dx, float dy, float dz, float tnear = 0.f,
             float tfar = kInf);
-QuadSphere sphere(float x, float y, float z, float r);
+RefSphere sphere(float x, float y, float z, float r);
 
 /// Adds the spheres (asserting success) and commits.
-void build_scene(const std::vector<QuadSphere>& spheres, Scene* scene);
+void build_scene(const std::vector<RefSphere>& spheres, Scene* scene);
 
 /// Traces on one path; asserts that both calls succeed.
 Traced trace(const Scene& scene, Isa isa, Method method, const Rays& rays, Accel accel = Accel::Auto);
@@ -61,10 +65,10 @@ std::vector<Isa> supported_isas();
 /// occlusion flag must agree; a miss is wrong only where the reference hit is
 /// clear (margin and range slack well above float rounding) and `miss_allowed`
 /// is false. Returns "" if fine, else what is wrong.
-std::string judge(const Traced& got, std::size_t i, const QuadRay& ray,
-                  const std::vector<QuadSphere>& spheres, bool miss_allowed);
+std::string judge(const Traced& got, std::size_t i, const RefRay& ray,
+                  const std::vector<RefSphere>& spheres, bool miss_allowed);
 
 /// Bit pattern of a float (for messages and bit-exact comparisons).
 uint32_t bits(float f);
 
-}  // namespace raypack::hardening
+}  // namespace raypack::testing

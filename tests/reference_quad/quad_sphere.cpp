@@ -49,6 +49,7 @@ RefSphereHit intersect_quad(const Q3& o, const double org_ulp[3], const float* d
   out.band = band;
 
   const Quad disc = r * r - qdot(perp, perp);
+  out.depth = double(disc / (r * r));
   if (disc < 0) return out;
   const Quad half = sqrtq(disc / a);
   const Quad near_t = t_foot - half, far_t = t_foot + half;
@@ -63,6 +64,8 @@ RefSphereHit intersect_quad(const Q3& o, const double org_ulp[3], const float* d
   if (!(t <= Quad(tfar))) return out;
   out.hit = true;
   out.t = double(t);
+  const Quad slack = std::min(qabs(t - Quad(tnear)), qabs(Quad(tfar) - t));
+  out.range_slack = double(slack * sqrtq(a));
   // t moves with the origin and centre along the ray, with the direction's
   // length, and (through the half chord) with the margin.
   double along = 0.0;
@@ -104,6 +107,8 @@ RefNearest nearest_quad(const Q3& o, const double org_ulp[3], const float* dir, 
       best.t = h.t;
       best.t_band = h.t_band;
       best.normal_band = h.normal_band;
+      best.depth = h.depth;
+      best.range_slack = h.range_slack;
       best_band_t = tie;
       for (int k = 0; k < 3; ++k) best.normal[k] = h.normal[k];
     }
@@ -129,6 +134,24 @@ RefSphereHit ref_ray_sphere(const RefRay& ray, const RefSphere& sphere) {
 RefNearest ref_nearest(const RefRay& ray, const RefSphere* spheres, std::size_t count, int skip) {
   const double ulps[3] = {float_ulp(ray.org[0]), float_ulp(ray.org[1]), float_ulp(ray.org[2])};
   return nearest_quad(from_float(ray.org), ulps, ray.dir, ray.tnear, ray.tfar, spheres, count, skip);
+}
+
+double ref_surface_error(const RefRay& ray, const RefSphere& s, float t) {
+  Quad p2 = 0, f2 = 0, o2 = 0, c2 = 0, td2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    const Quad f = Quad(ray.org[k]) - Quad(s.center[k]);
+    const Quad p = f + Quad(t) * Quad(ray.dir[k]);
+    p2 += p * p;
+    f2 += f * f;
+    o2 += Quad(ray.org[k]) * Quad(ray.org[k]);
+    c2 += Quad(s.center[k]) * Quad(s.center[k]);
+    td2 += Quad(t) * Quad(ray.dir[k]) * Quad(t) * Quad(ray.dir[k]);
+  }
+  // Float coordinates cannot place a point finer than their own spacing
+  // (2^-23 relative): a tiny sphere far from the origin is judged at that scale.
+  const Quad resolution = (sqrtq(o2) + sqrtq(c2) + sqrtq(td2)) / Quad(1 << 20);
+  const Quad scale = std::max(std::max(Quad(s.radius), sqrtq(f2)), resolution);
+  return double(qabs(sqrtq(p2) - Quad(s.radius)) / scale);
 }
 
 RefNearest ref_ideal_shadow(const RefRay& primary, const RefSphere* spheres, std::size_t count, int from,

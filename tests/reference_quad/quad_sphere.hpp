@@ -1,5 +1,7 @@
 // Ray/sphere reference in __float128 from the exact float inputs: hit or miss,
 // t, normal, and the band of rays the float inputs themselves cannot decide.
+// The accuracy tests, the `raypack accuracy` harness and the hardening tests
+// all judge the kernel against it.
 //
 // The interface uses only float and double, so callers need no quadmath.
 #pragma once
@@ -46,6 +48,11 @@ struct RefSphereHit {
   /// move over the radius.
   double normal_band = 0.0;
   bool origin_inside = false;  ///< |o - c| < r, exactly
+  /// (r² - |perp|²) / r²: 1 through the centre, 0 tangent, negative for a miss.
+  double depth = 0.0;
+  /// For a hit, the distance (t units times |dir|) from t to the nearer end
+  /// of [tnear, tfar]; infinite ends give infinity.
+  double range_slack = 0.0;
 };
 
 RefSphereHit ref_ray_sphere(const RefRay& ray, const RefSphere& sphere);
@@ -57,6 +64,8 @@ struct RefNearest {
   double normal[3] = {0, 0, 0};
   double t_band = 0.0;       ///< the hit sphere's t_band
   double normal_band = 0.0;  ///< the hit sphere's normal_band
+  double depth = 0.0;        ///< the hit sphere's depth
+  double range_slack = 0.0;  ///< the hit sphere's range_slack
   /// Some sphere's hit/miss lies inside its band, or two spheres' hits are
   /// closer in t than their bands: the float inputs cannot decide the answer.
   bool undecidable = false;
@@ -72,6 +81,10 @@ RefNearest ref_nearest(const RefRay& ray, const RefSphere* spheres, std::size_t 
 /// sphere but `from`, t in (0, inf). `sphere` >= 0 when blocked.
 RefNearest ref_ideal_shadow(const RefRay& primary, const RefSphere* spheres, std::size_t count,
                             int from, const float light[3]);
+
+/// | |o + t·d - c| - r | relative to max(r, |o - c|, coordinate spacing): how
+/// far a hit point the kernel reported at float t lies from the sphere's surface.
+double ref_surface_error(const RefRay& ray, const RefSphere& sphere, float t);
 
 /// One unit in the last place of float at |x| (2^-149 for zero).
 double float_ulp(double x);

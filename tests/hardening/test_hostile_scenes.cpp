@@ -8,7 +8,7 @@
 
 #include "hardening_support.hpp"
 
-namespace raypack::hardening {
+namespace raypack::testing {
 namespace {
 
 struct BadSphere {
@@ -87,7 +87,7 @@ TEST(HostileScene, NullArraysBadLightsAndBackgroundRejected) {
 /// reject it (naming the sphere and field) or must trace it to a defined result.
 struct ExtremeSphere {
   const char* name;
-  QuadSphere sphere;
+  RefSphere sphere;
   bool miss_allowed;  ///< r² or |o - c|² overflow float: a miss is the defined result
 };
 
@@ -108,7 +108,7 @@ const ExtremeSphere kExtremeSpheres[] = {
     {"centre_max_float_radius_max", sphere(FLT_MAX, -FLT_MAX, FLT_MAX, FLT_MAX), true},
 };
 
-std::vector<QuadRay> probes(const QuadSphere& s) {
+std::vector<RefRay> probes(const RefSphere& s) {
   // Offsets computed in double; a probe whose origin is not a finite float is left out.
   const double c[3] = {s.center[0], s.center[1], s.center[2]}, r = s.radius;
   const double origins[][3] = {{c[0], c[1], c[2] + 3 * r},
@@ -116,7 +116,7 @@ std::vector<QuadRay> probes(const QuadSphere& s) {
                                {c[0], c[1] - 0.25 * r, c[2]},
                                {c[0] + 2 * r, c[1], c[2] + 3 * r},
                                {0, 0, 0}};
-  std::vector<QuadRay> out;
+  std::vector<RefRay> out;
   for (const auto& o : origins) {
     bool finite = true;
     for (double v : o) finite = finite && std::fabs(v) <= FLT_MAX;
@@ -152,7 +152,7 @@ TEST_P(ExtremeSphereTest, SameBitsOnEveryPathAndNoWrongHit) {
     ASSERT_TRUE(scene.commit().ok());
     Rays rays;
     // Probes whose origin the stream API rejects (out of its range) are left out.
-    for (const QuadRay& r : probes(e.sphere)) {
+    for (const RefRay& r : probes(e.sphere)) {
       Rays one;
       one.add(r);
       float t;
@@ -176,4 +176,4 @@ INSTANTIATE_TEST_SUITE_P(Methods, ExtremeSphereTest, ::testing::ValuesIn(kMethod
                          [](const ::testing::TestParamInfo<Method>& p) { return std::string(method_name(p.param)); });
 
 }  // namespace
-}  // namespace raypack::hardening
+}  // namespace raypack::testing

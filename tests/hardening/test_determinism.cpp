@@ -10,7 +10,7 @@
 #include "hardening_support.hpp"
 #include "scenes/scene_desc.hpp"
 
-namespace raypack::hardening {
+namespace raypack::testing {
 namespace {
 
 struct NamedScene {
@@ -18,13 +18,17 @@ struct NamedScene {
   tools::SceneDesc desc;
 };
 
+tools::SceneDesc builtin(const char* name, uint64_t seed, uint32_t width, uint32_t height) {
+  tools::SceneDesc d;
+  EXPECT_TRUE(tools::builtin_scene(name, seed, &d)) << name;
+  d.camera.width = width, d.camera.height = height;
+  return d;
+}
+
+// Sizes that are not multiples of the 16-pixel tile leave partial edge tiles.
 std::vector<NamedScene> scenes() {
   std::vector<NamedScene> out;
-  for (const char* name : {"default", "random-300", "points-400"}) {
-    tools::SceneDesc d;
-    EXPECT_TRUE(tools::builtin_scene(name, 7, &d)) << name;
-    out.push_back({name, d});
-  }
+  for (const char* name : {"default", "random-300", "points-400"}) out.push_back({name, builtin(name, 7, 141, 67)});
   // Several lights, one grazing: more shadow rays per pixel, more ways to differ.
   tools::SceneDesc lit = out[0].desc;
   for (int i = 0; i < 3; ++i) {
@@ -34,18 +38,18 @@ std::vector<NamedScene> scenes() {
     lit.lights.push_back(l);
   }
   out.push_back({"default-4-lights", lit});
-  for (NamedScene& s : out) s.desc.camera.width = 141, s.desc.camera.height = 67;  // partial edge tiles
+  // Many spheres (BVH and tile culling on) and a dense cloud, at other sizes.
+  out.push_back({"default-120x90", builtin("default", 1, 120, 90)});
+  out.push_back({"random-4096", builtin("random-4096", 1, 40, 30)});
+  out.push_back({"points-512", builtin("points-512", 1, 72, 54)});
   return out;
 }
 
-std::vector<float> render_image(const Scene& scene, const Camera& cam, Isa isa, unsigned threads,
-                                Accel accel = Accel::Auto) {
+std::vector<float> image_of(const Scene& scene, const Camera& cam, Isa isa, unsigned threads,
+                            Accel accel = Accel::Auto) {
   RenderOptions o;
   o.isa = isa, o.threads = threads, o.accel = accel;
-  std::vector<float> rgb(std::size_t(cam.width) * cam.height * 3, -1.f);
-  const Status s = render(scene, cam, o, rgb.data());
-  EXPECT_TRUE(s.ok()) << s.message;
-  return rgb;
+  return render_image(scene, cam, o);
 }
 
 bool identical(const std::vector<float>& a, const std::vector<float>& b) {
@@ -54,46 +58,48 @@ bool identical(const std::vector<float>& a, const std::vector<float>& b) {
 
 class DeterminismTest : public ::testing::TestWithParam<Isa> {};
 
-TEST_P(DeterminismTest, RepeatedRunsAndTileOrdersGiveTheSameBits) {
+// Every pixel is computed by the same code whatever thread takes its tile, so
+// the image is the same bits on every run, thread count and structure.
+TEST_P(DeterminismTest, ImageDoesNotDependOnRunThreadCountOrAccel) {
   const Isa isa = GetParam();
-  if (!isa_supported(isa)) GTEST_SKIP() << isa_name(isa) << " is not supported by this CPU/OS";
+  RAYPACK_SKIP_IF_UNSUPPORTED(isa);
   for (const NamedScene& s : scenes()) {
     SCOPED_TRACE(s.name);
     Scene scene;
     ASSERT_TRUE(tools::build_scene(s.desc, &scene).ok());
     // One thread takes the tiles in row order; more threads take them in an
     // order the scheduler decides, different from run to run.
-    const std::vector<float> reference = render_image(scene, s.desc.camera, isa, 1);
+    const std::vector<float> reference = image_of(scene, s.desc.camera, isa, 1);
     for (int run = 0; run < 3; ++run)
-      EXPECT_TRUE(identical(render_image(scene, s.desc.camera, isa, 1), reference)) << "run " << run;
+      EXPECT_TRUE(identical(image_of(scene, s.desc.camera, isa, 1), reference)) << "run " << run;
     // Brute force and the BVH give the same image (raypack.hpp promises it).
     for (Accel accel : {Accel::Brute, Accel::Bvh})
-      EXPECT_TRUE(identical(render_image(scene, s.desc.camera, isa, 2, accel), reference)) << accel_name(accel);
-    for (unsigned threads : {2u, 3u, 5u, 64u})
+      EXPECT_TRUE(identical(image_of(scene, s.desc.camera, isa, 2, accel), reference)) << accel_name(accel);
+    for (unsigned threads : {2u, 3u, 5u, 7u, 64u})
       for (int run = 0; run < 2; ++run)
-        EXPECT_TRUE(identical(render_image(scene, s.desc.camera, isa, threads), reference))
+        EXPECT_TRUE(identical(image_of(scene, s.desc.camera, isa, threads), reference))
             << threads << " threads, run " << run;
   }
 }
 
 TEST_P(DeterminismTest, ConcurrentRendersOfOneSceneAgree) {
   const Isa isa = GetParam();
-  if (!isa_supported(isa)) GTEST_SKIP() << isa_name(isa) << " is not supported by this CPU/OS";
+  RAYPACK_SKIP_IF_UNSUPPORTED(isa);
   const NamedScene s = scenes()[1];
   Scene scene;
   ASSERT_TRUE(tools::build_scene(s.desc, &scene).ok());
-  const std::vector<float> reference = render_image(scene, s.desc.camera, isa, 1);
+  const std::vector<float> reference = image_of(scene, s.desc.camera, isa, 1);
   std::vector<std::vector<float>> images(4);
   std::vector<std::thread> callers;
   for (std::size_t c = 0; c < images.size(); ++c)
-    callers.emplace_back([&, c] { images[c] = render_image(scene, s.desc.camera, isa, unsigned(c + 1)); });
+    callers.emplace_back([&, c] { images[c] = image_of(scene, s.desc.camera, isa, unsigned(c + 1)); });
   for (std::thread& t : callers) t.join();
   for (std::size_t c = 0; c < images.size(); ++c) EXPECT_TRUE(identical(images[c], reference)) << "caller " << c;
 }
 
 TEST_P(DeterminismTest, StreamHitsDoNotDependOnHowTheStreamIsCut) {
   const Isa isa = GetParam();
-  if (!isa_supported(isa)) GTEST_SKIP() << isa_name(isa) << " is not supported by this CPU/OS";
+  RAYPACK_SKIP_IF_UNSUPPORTED(isa);
   tools::SceneDesc d;
   ASSERT_TRUE(tools::builtin_scene("random-200", 3, &d));
   Scene scene;
@@ -127,8 +133,8 @@ TEST_P(DeterminismTest, StreamHitsDoNotDependOnHowTheStreamIsCut) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Paths, DeterminismTest, ::testing::ValuesIn(kIsas),
-                         [](const ::testing::TestParamInfo<Isa>& p) { return std::string(isa_name(p.param)); });
+INSTANTIATE_TEST_SUITE_P(Paths, DeterminismTest, ::testing::ValuesIn(kAllIsas),
+                         IsaName());
 
 }  // namespace
-}  // namespace raypack::hardening
+}  // namespace raypack::testing

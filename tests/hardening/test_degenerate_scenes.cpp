@@ -14,7 +14,7 @@
 
 #include "hardening_support.hpp"
 
-namespace raypack::hardening {
+namespace raypack::testing {
 namespace {
 
 constexpr std::size_t kRepeats = 1000000;
@@ -66,7 +66,7 @@ TEST(DegenerateScene, RepeatedSphereTiesGoToIndexZeroOnEveryPath) {
   s.center[2] = -4.f, s.radius = 1.5f;
   const Scene scene = repeated_scene(kRepeats, s);
   ASSERT_EQ(scene.sphere_count(), kRepeats);
-  const std::vector<QuadSphere> one = {sphere(0, 0, -4, 1.5f)};
+  const std::vector<RefSphere> one = {sphere(0, 0, -4, 1.5f)};
   Rays rays;
   for (int i = 0; i < 21; ++i) rays.add(ray(0, 0, 0, 0.05f * float(i - 10), 0.03f * float(i % 5), -1));
   rays.add(ray(0, 0, -4, 0, 1, 0));  // from the shared centre
@@ -107,7 +107,7 @@ TEST(DegenerateScene, SpheresOnOneLine) {
   // 2,000 touching spheres along the z axis (and their copies, offset on x,
   // that only just do not touch): rays along the line, across it, and from
   // inside one of them.
-  std::vector<QuadSphere> spheres;
+  std::vector<RefSphere> spheres;
   for (int i = 0; i < 2000; ++i) spheres.push_back(sphere(0, 0, -2.f * float(i) - 10.f, 1.f));
   for (int i = 0; i < 2000; ++i) spheres.push_back(sphere(2.5f, 0, -2.f * float(i) - 10.f, 0.5f));
   Scene scene;
@@ -194,4 +194,4 @@ TEST(DegenerateScene, OutOfMemoryIsAStatusAndTheSceneStaysUsable) {
 }
 
 }  // namespace
-}  // namespace raypack::hardening
+}  // namespace raypack::testing

@@ -13,7 +13,7 @@
 #include "hardening_support.hpp"
 #include "scenes/scene_file.hpp"
 
-namespace raypack::hardening {
+namespace raypack::testing {
 namespace {
 
 namespace fs = std::filesystem;
@@ -66,13 +66,13 @@ TEST(FuzzRegressions, SceneFileNumberOutOfDoubleRange) {
 // (undefined; INT_MIN on x86) indexed its bin array far out of bounds
 // (kernel/src/bvh/build.cpp, find_split).
 TEST(FuzzRegressions, BvhBuildWithInfiniteBounds) {
-  const std::vector<QuadSphere> spheres = {
-      hardening::sphere(3e38f, 0, 0, 1),  hardening::sphere(0, 0, -5, 1),      hardening::sphere(-3e38f, 1, 2, 1e18f),
-      hardening::sphere(1, 1, -6, 1),     hardening::sphere(0, FLT_MAX, 0, 1), hardening::sphere(2, 0, -5, 0.5f),
-      hardening::sphere(0, 0, -FLT_MAX, 1e18f), hardening::sphere(FLT_MAX, FLT_MAX, FLT_MAX, 1)};
+  const std::vector<RefSphere> spheres = {
+      testing::sphere(3e38f, 0, 0, 1),  testing::sphere(0, 0, -5, 1),      testing::sphere(-3e38f, 1, 2, 1e18f),
+      testing::sphere(1, 1, -6, 1),     testing::sphere(0, FLT_MAX, 0, 1), testing::sphere(2, 0, -5, 0.5f),
+      testing::sphere(0, 0, -FLT_MAX, 1e18f), testing::sphere(FLT_MAX, FLT_MAX, FLT_MAX, 1)};
   Scene scene;
   Status added;
-  for (const QuadSphere& q : spheres) {
+  for (const RefSphere& q : spheres) {
     Sphere s;
     for (int k = 0; k < 3; ++k) s.center[k] = q.center[k];
     s.radius = q.radius;
@@ -82,7 +82,7 @@ TEST(FuzzRegressions, BvhBuildWithInfiniteBounds) {
   if (!added.ok()) GTEST_SKIP() << "spheres refused: " << added.message;
   ASSERT_TRUE(scene.commit().ok());
   Rays rays;
-  for (int i = 0; i < 20; ++i) rays.add(hardening::ray(0.1f * float(i), 0, 0, 0, 0, -1));
+  for (int i = 0; i < 20; ++i) rays.add(testing::ray(0.1f * float(i), 0, 0, 0, 0, -1));
   // The BVH must find what brute force finds, on every path.
   for (Isa isa : supported_isas()) {
     std::vector<float> t[2];
@@ -112,7 +112,7 @@ TEST(FuzzRegressions, NegativeTfarStaysInclusive) {
   ASSERT_TRUE(scene.add_sphere(s).ok());
   ASSERT_TRUE(scene.commit().ok());
   Rays rays;
-  rays.add(hardening::ray(-16, -16, -16, -4, -4, -4, -4, -4));
+  rays.add(testing::ray(-16, -16, -16, -4, -4, -4, -4, -4));
   for (Accel accel : {Accel::Brute, Accel::Bvh}) {
     std::vector<float> t(1);
     std::vector<int32_t> id(1);
@@ -142,7 +142,7 @@ TEST(FuzzRegressions, NegatedZeroSameOnEveryPath) {
   ASSERT_TRUE(scene.add_sphere(s).ok());
   ASSERT_TRUE(scene.commit().ok());
   Rays rays;
-  rays.add(hardening::ray(1e10f, 1e10f, -6.3125f, 100, 100, 0, 0, 0x1.b7cdfep-34f));
+  rays.add(testing::ray(1e10f, 1e10f, -6.3125f, 100, 100, 0, 0, 0x1.b7cdfep-34f));
   for (Method method : kMethods) {
     const Traced scalar = trace_both_accels(scene, Isa::Scalar, method, rays);
     for (Isa isa : supported_isas())
@@ -163,7 +163,7 @@ TEST(FuzzRegressions, TextbookNormalsStayFiniteAtTheCentre) {
   ASSERT_TRUE(scene.add_sphere(s).ok());
   ASSERT_TRUE(scene.commit().ok());
   Rays rays;
-  rays.add(hardening::ray(4.5f, 4.5f, 4.5f, 4.5f, 4.5f, 4.5f));
+  rays.add(testing::ray(4.5f, 4.5f, 4.5f, 4.5f, 4.5f, 4.5f));
   for (Isa isa : supported_isas())
     for (Method method : {Method::Naive, Method::Geometric}) {
       float t = 0, nx = 0, ny = 0, nz = 0;
@@ -181,4 +181,4 @@ TEST(FuzzRegressions, SceneFileCorpus) { replay("scene_file", fuzz::scene_file_o
 TEST(FuzzRegressions, CApiCorpus) { replay("c_api", fuzz::c_api_one_input); }
 
 }  // namespace
-}  // namespace raypack::hardening
+}  // namespace raypack::testing

@@ -8,12 +8,12 @@
 
 #include "hardening_support.hpp"
 
-namespace raypack::hardening {
+namespace raypack::testing {
 namespace {
 
 struct BadRay {
   const char* name;
-  QuadRay ray;
+  RefRay ray;
   const char* message;  ///< must appear in the error
 };
 
@@ -38,7 +38,7 @@ class BadRayTest : public ::testing::TestWithParam<Isa> {};
 
 TEST_P(BadRayTest, RejectedWithFieldAndIndexAndNothingWritten) {
   const Isa isa = GetParam();
-  if (!isa_supported(isa)) GTEST_SKIP() << isa_name(isa) << " is not supported by this CPU/OS";
+  RAYPACK_SKIP_IF_UNSUPPORTED(isa);
   Scene scene;
   build_scene({sphere(0, 0, -5, 1)}, &scene);
   for (const BadRay& bad : kBadRays) {
@@ -66,7 +66,7 @@ TEST_P(BadRayTest, RejectedWithFieldAndIndexAndNothingWritten) {
 
 TEST_P(BadRayTest, NullPointersAndBadEnumsRejected) {
   const Isa isa = GetParam();
-  if (!isa_supported(isa)) GTEST_SKIP() << isa_name(isa) << " is not supported by this CPU/OS";
+  RAYPACK_SKIP_IF_UNSUPPORTED(isa);
   Scene scene;
   build_scene({sphere(0, 0, -5, 1)}, &scene);
   Rays rays;
@@ -102,20 +102,20 @@ TEST_P(BadRayTest, NullPointersAndBadEnumsRejected) {
   EXPECT_EQ(intersect(open, isa, Method::Stable, 1, rays.view(), HitStream{&t, &id}).code, StatusCode::NotCommitted);
 }
 
-INSTANTIATE_TEST_SUITE_P(Paths, BadRayTest, ::testing::ValuesIn(kIsas),
-                         [](const ::testing::TestParamInfo<Isa>& p) { return std::string(isa_name(p.param)); });
+INSTANTIATE_TEST_SUITE_P(Paths, BadRayTest, ::testing::ValuesIn(kAllIsas),
+                         IsaName());
 
 /// Rays the API must either trace to a defined result (the same bits on every
 /// path, a miss or a right hit) or, for magnitudes where float squares
 /// overflow or underflow, may reject with the field and index named.
 struct HostileRay {
   const char* name;
-  QuadRay ray;
+  RefRay ray;
   bool miss_allowed;  ///< the reference hit is not robust enough to demand it
   bool may_reject;    ///< out of the range where float squares stay normal
 };
 
-const std::vector<QuadSphere> kTarget = {sphere(0, 0, -5, 1), sphere(0.5f, 0, -9, 2)};
+const std::vector<RefSphere> kTarget = {sphere(0, 0, -5, 1), sphere(0.5f, 0, -9, 2)};
 
 const HostileRay kHostileRays[] = {
     {"plain", ray(0, 0, 0, 0, 0, -1), false, false},
@@ -165,9 +165,9 @@ const HostileRay kHostileRays[] = {
 // holds its neighbours too, and they must not change its result (or it theirs).
 constexpr std::size_t kSlot = 3;
 
-Rays stream_with(const QuadRay& hostile) {
+Rays stream_with(const RefRay& hostile) {
   Rays rays;
-  const QuadRay ordinary[] = {ray(0, 0, 0, 0, 0, -1), ray(0.2f, 0.1f, 0, 0, 0, -1), ray(0, 0, 3, 0.05f, 0, -1),
+  const RefRay ordinary[] = {ray(0, 0, 0, 0, 0, -1), ray(0.2f, 0.1f, 0, 0, 0, -1), ray(0, 0, 3, 0.05f, 0, -1),
                               ray(0, 0, 0, 0, 0, -1), ray(-1, 0, -9, 1, 0, 0), ray(0, 3, -9, 0, -1, 0)};
   for (std::size_t i = 0; i < 6; ++i) rays.add(i == kSlot ? hostile : ordinary[i]);
   return rays;
@@ -215,4 +215,4 @@ INSTANTIATE_TEST_SUITE_P(Methods, HostileRayTest, ::testing::ValuesIn(kMethods),
                          [](const ::testing::TestParamInfo<Method>& p) { return std::string(method_name(p.param)); });
 
 }  // namespace
-}  // namespace raypack::hardening
+}  // namespace raypack::testing

@@ -10,7 +10,7 @@
 
 #include "hardening_support.hpp"
 
-namespace raypack::hardening {
+namespace raypack::testing {
 namespace {
 
 Camera small_camera() {
@@ -85,7 +85,7 @@ TEST(HostileRender, UnknownMethodAndShadingRejected) {
 /// same on every path, or (where `may_reject`) refused with a clear error.
 struct ExtremeRender {
   const char* name;
-  std::vector<QuadSphere> spheres;
+  std::vector<RefSphere> spheres;
   std::function<void(Camera&)> camera;
   bool may_reject = false;
 };
@@ -116,7 +116,7 @@ TEST(HostileRender, ExtremeScenesGiveFinitePixelsAndSameBitsOnEveryPath) {
     SCOPED_TRACE(e.name);
     Scene scene;
     Status added;
-    for (const QuadSphere& s : e.spheres) {
+    for (const RefSphere& s : e.spheres) {
       Sphere sp;
       for (int k = 0; k < 3; ++k) sp.center[k] = s.center[k];
       sp.radius = s.radius;
@@ -168,4 +168,4 @@ TEST(HostileRender, ExtremeScenesGiveFinitePixelsAndSameBitsOnEveryPath) {
 }
 
 }  // namespace
-}  // namespace raypack::hardening
+}  // namespace raypack::testing
