@@ -15,7 +15,7 @@
 # New inputs that reach new code go to build-fuzz/corpus/<target>/ (the seed
 # corpus in tests/fuzz/corpus/ is only read). A crashing input is written to
 # build-fuzz/findings/<target>/; copy it to tests/fuzz/regressions/<target>/
-# and ctest replays it for ever (tests/hardening/regressions_test.cpp).
+# and ctest replays it for ever (tests/hardening/test_regressions.cpp).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
