@@ -2,6 +2,7 @@
 // templated on the intersection method and the lane type.
 #pragma once
 
+#include "hit_epilog.hpp"
 #include "methods/sphere_lanes.hpp"
 #include "packet.hpp"
 #include "render_settings.hpp"
@@ -14,18 +15,15 @@ inline HitPacket<Lane> no_hit(const RayPacket<Lane>& r) {
   return {r.tmax, Lane(id_bits(-1))};
 }
 
-/// Spheres are tested in index order with a strict t < best test, so among
-/// equal t the lowest index wins; any other traversal must keep that rule.
+/// Spheres are tested in index order (nearest_epilog's tie rule: among equal
+/// t the lowest index wins); any other traversal must keep that rule.
 template <class Method, class Lane>
 inline void intersect_nearest(const detail::SceneView& s, const RayPacket<Lane>& r,
                               HitPacket<Lane>& hit) {
   for (std::size_t i = 0; i < s.sphere_count; ++i) {
     Lane t = hit.t;
     const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), hit.t, t);
-    if (any(m)) {
-      hit.t = select(m, t, hit.t);
-      hit.id = select(m, Lane(id_bits(int32_t(i))), hit.id);
-    }
+    nearest_epilog(m, t, int32_t(i), hit);
   }
 }
 
@@ -48,19 +46,13 @@ RAYPACK_HOT_INLINE void intersect_nearest_shared_origin(const detail::SceneView&
       const std::size_t i = index(k);
       Lane t = hit.t;
       const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), hit.t, t);
-      if (any(m)) {
-        hit.t = select(m, t, hit.t);
-        hit.id = select(m, Lane(id_bits(int32_t(i))), hit.id);
-      }
+      nearest_epilog(m, t, int32_t(i), hit);
     }
   } else {
     auto exact = [&](std::size_t i) {
       Lane t = hit.t;
       const MaskOf<Lane> m = Method::intersect_shared_origin(r, broadcast_sphere<Lane>(s, i), shared, i, hit.t, t);
-      if (any(m)) {
-        hit.t = select(m, t, hit.t);
-        hit.id = select(m, Lane(id_bits(int32_t(i))), hit.id);
-      }
+      nearest_epilog(m, t, int32_t(i), hit);
     };
     auto maybe = [&](std::size_t i) {
       const Lane b = filter_dot(Vec3<Lane>{Lane(shared.fx[i]), Lane(shared.fy[i]), Lane(shared.fz[i])}, r.dir);
@@ -105,10 +97,7 @@ inline MaskOf<Lane> occluded_any(const detail::SceneView& s, const RayPacket<Lan
     if (int32_t(i) == skip) continue;
     Lane t = r.tmax;
     const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), r.tmax, t);
-    if (any(m)) {
-      blocked = blocked || m;
-      if (all(blocked || inactive)) break;
-    }
+    if (any(m) && occluded_epilog(m, inactive, blocked)) break;
   }
   return blocked;
 }
