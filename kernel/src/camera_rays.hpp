@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "packet.hpp"
-#include "render_settings.hpp"
+#include "camera_frame.hpp"
 
 namespace raypack::RAYPACK_ISA {
 

@@ -5,7 +5,7 @@
 #include "hit_epilog.hpp"
 #include "methods/sphere_lanes.hpp"
 #include "packet.hpp"
-#include "render_settings.hpp"
+#include "shared_origin.hpp"
 
 namespace raypack::RAYPACK_ISA {
 

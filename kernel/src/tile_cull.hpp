@@ -14,7 +14,8 @@
 
 #include "bvh/interval.hpp"
 #include "bvh/margin.hpp"
-#include "render_settings.hpp"
+#include "camera_frame.hpp"
+#include "tile_rect.hpp"
 #include "scene.hpp"
 
 namespace raypack::RAYPACK_ISA {

@@ -5,7 +5,9 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "../camera_frame.hpp"
 #include "../render_settings.hpp"
+#include "../tile_rect.hpp"
 #include "../scene.hpp"
 
 namespace raypack::detail {
