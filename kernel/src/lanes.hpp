@@ -15,6 +15,8 @@
 #include <type_traits>
 #include <xsimd/xsimd.hpp>
 
+#include "float_bits.hpp"
+
 #ifndef RAYPACK_ISA
 #error "lanes.hpp is for ISA units, which define RAYPACK_ISA"
 #endif
@@ -95,16 +97,7 @@ inline xsimd::batch<T, A> negate(const xsimd::batch<T, A>& v) {
 /// NaN stay, -0 and +0 give the smallest denormal. xsimd 8.1's batch
 /// nextafter steps the bit pattern up whatever the sign, so it moves negative
 /// numbers down and turns -inf into NaN; the kernels use this instead.
-inline float next_up(float v) {
-  // std::nextafter's bits without its libm call (one per leaf sphere test of a single ray).
-  if (!(v < std::numeric_limits<float>::infinity())) return v;
-  if (v == 0.f) return std::numeric_limits<float>::denorm_min();
-  uint32_t bits;
-  std::memcpy(&bits, &v, sizeof bits);
-  bits = v > 0.f ? bits + 1 : bits - 1;
-  std::memcpy(&v, &bits, sizeof v);
-  return v;
-}
+inline float next_up(float v) { return detail::float_next_up(v); }
 template <class A>
 inline xsimd::batch<float, A> next_up(const xsimd::batch<float, A>& v) {
   using F = xsimd::batch<float, A>;

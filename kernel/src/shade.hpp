@@ -5,16 +5,11 @@
 #pragma once
 
 #include "accel.hpp"
+#include "float_bits.hpp"
 #include "render_settings.hpp"
 #include "shadow/tile_casters.hpp"
 
 namespace raypack::RAYPACK_ISA {
-
-// gamma(n) = n·eps / (1 - n·eps), eps = 2^-24: pbrt-v4's bound on n roundings.
-constexpr float rounding_gamma(int n) {
-  constexpr double eps = 1.0 / 16777216.0;
-  return float(n * eps / (1.0 - n * eps));
-}
 
 /// Origin of an occlusion ray leaving a sphere at its surface, after pbrt-v4
 /// (shapes.h, Sphere; OffsetRayOrigin). The hit point is reprojected onto the
@@ -29,7 +24,7 @@ RAYPACK_HOT_INLINE Vec3<Lane> occlusion_origin(const SphereLanes<Lane>& s, const
   using xsimd::abs;
   const Vec3<Lane> on_sphere = n * s.radius;
   const Vec3<Lane> p = s.center + on_sphere;
-  const Lane g5(rounding_gamma(5)), g3(rounding_gamma(3));
+  const Lane g5(detail::rounding_gamma(5)), g3(detail::rounding_gamma(3));
   const Vec3<Lane> err = {g5 * abs(on_sphere.x) + g3 * (abs(s.center.x) + abs(on_sphere.x)),
                           g5 * abs(on_sphere.y) + g3 * (abs(s.center.y) + abs(on_sphere.y)),
                           g5 * abs(on_sphere.z) + g3 * (abs(s.center.z) + abs(on_sphere.z))};
