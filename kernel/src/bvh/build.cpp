@@ -173,11 +173,11 @@ Split Builder::find_split(const Range& r, std::size_t depth) const {
   Split best;
   if (r.size() < 2) return best;
   if (depth > kSahDepthLimit) {
-    // Object median on the widest centroid axis; axis with bin < 0 marks it.
+    // Object median on the widest centroid axis.
     int axis = 0;
     for (int k = 1; k < 3; ++k)
       if (r.centroids.hi[k] - r.centroids.lo[k] > r.centroids.hi[axis] - r.centroids.lo[axis]) axis = k;
-    return Split{axis, -1, kTraversalCost + double(r.size())};
+    return Split::median(axis, kTraversalCost + double(r.size()));
   }
   if (r.size() <= kExactSplit) return exact_split(prims_.data(), r);
   // Ranges under kBins spheres get one bin per sphere.
@@ -238,8 +238,8 @@ Split Builder::find_split(const Range& r, std::size_t depth) const {
       if (c < best_cost) best_axis = k, best_bin = b, best_cost = c;
     }
   }
-  if (best_axis >= 0) best = Split{best_axis, best_bin, best_cost, nb};
-  if (best.axis < 0) return Split{0, -1, kTraversalCost + double(r.size())};  // all centroids equal
+  if (best_axis >= 0) best = Split::binned(best_axis, best_bin, nb, best_cost);
+  if (best.axis < 0) return Split::median(0, kTraversalCost + double(r.size()));  // all centroids equal
   return best;
 }
 
@@ -284,9 +284,8 @@ uint32_t Builder::partition_blocked(const Range& r, const Left& goes_left) {
 
 void Builder::apply_split(const Range& r, const Split& s, Range& left, Range& right) {
   const int k = s.axis;
-  const bool binned = s.bin >= 0 && s.bins > 0;
   uint32_t mid;
-  if (s.bin < 0) {
+  if (s.kind == SplitKind::Median) {
     // Median by centroid (ties broken by scene index, so the order is fixed).
     mid = r.begin + r.size() / 2;
     std::nth_element(prims_.begin() + r.begin, prims_.begin() + mid, prims_.begin() + r.end,
@@ -294,7 +293,7 @@ void Builder::apply_split(const Range& r, const Split& s, Range& left, Range& ri
                        const float ca = a.centroid2(k), cb = b.centroid2(k);
                        return ca < cb || (ca == cb && a.id < b.id);
                      });
-  } else if (!binned) {
+  } else if (s.kind == SplitKind::Sorted) {
     // The exact split of a small range: its first s.bin spheres in centroid order.
     uint32_t order[kExactSplit];
     sort_small(prims_.data(), r, k, order);

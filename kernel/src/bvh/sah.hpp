@@ -174,16 +174,24 @@ struct Bins {
   alignas(16) uint32_t count[kBins][4];  ///< [bin][axis]: one row of counts per bin (lane 3 unused)
 };
 
-/// How a range splits: bins [0, bin) of `axis` go left, or with bins == 0 the
-/// first `bin` spheres in centroid order; bin < 0 is an object median.
-/// axis < 0: no split found.
+/// How a split divides a range's spheres on its axis.
+enum class SplitKind {
+  Binned,  ///< bins [0, bin) of the range's `bins` go left
+  Sorted,  ///< the first `bin` spheres in centroid order go left (a small range's exact split)
+  Median,  ///< half of the spheres by centroid (depth limit, or no cut of finite cost)
+};
+
+/// How a range splits. axis < 0: no split found.
 struct Split {
-  Split() = default;
-  Split(int axis_, int bin_, double cost_, int bins_ = kBins) : axis(axis_), bin(bin_), cost(cost_), bins(bins_) {}
   int axis = -1;
+  SplitKind kind = SplitKind::Median;
   int bin = 0;
   double cost = std::numeric_limits<double>::infinity();  ///< relative to the range's area
-  int bins = kBins;  ///< how many bins the range was cut into (0: sorted, exact)
+  int bins = kBins;  ///< Binned: how many bins the range was cut into
+
+  static Split binned(int axis, int bin, int bins, double cost) { return {axis, SplitKind::Binned, bin, cost, bins}; }
+  static Split sorted(int axis, int count, double cost) { return {axis, SplitKind::Sorted, count, cost, 0}; }
+  static Split median(int axis, double cost) { return {axis, SplitKind::Median, -1, cost, kBins}; }
 };
 
 /// Ranks up to 8 keys, ties by id: order[rank] = position. Each key's place
@@ -244,10 +252,10 @@ inline Split exact_split(const Prim* prims, const Range& r) {
       if (r.centroids.lo[k] != r.centroids.hi[k]) {
         const float a0 = area.half_area(p[0].lo4(), p[0].hi4()), a1 = area.half_area(p[1].lo4(), p[1].hi4());
         const double cost = kTraversalCost + double((a0 * 1.f + a1 * 1.f) * inv_area);
-        if (cost < std::numeric_limits<double>::infinity()) return Split{k, 1, cost, 0};
+        if (cost < std::numeric_limits<double>::infinity()) return Split::sorted(k, 1, cost);
         break;
       }
-    return Split{0, -1, kTraversalCost + double(n)};  // both centroids equal, or no finite cost
+    return Split::median(0, kTraversalCost + double(n));  // both centroids equal, or no finite cost
   }
   __m128 lo[kExactSplit], hi[kExactSplit];
   alignas(16) float c[kExactSplit][4];
@@ -290,8 +298,8 @@ inline Split exact_split(const Prim* prims, const Range& r) {
       if (cut < best_cost) best_axis = k, best_cut = i, best_cost = cut;
     }
   }
-  if (best_axis < 0) return Split{0, -1, kTraversalCost + double(n)};  // all centroids equal
-  return Split{best_axis, int(best_cut), best_cost, 0};
+  if (best_axis < 0) return Split::median(0, kTraversalCost + double(n));  // all centroids equal
+  return Split::sorted(best_axis, int(best_cut), best_cost);
 }
 
 }  // namespace raypack::detail::sah
