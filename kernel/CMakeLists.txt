@@ -23,6 +23,7 @@ add_library(raypack ${RAYPACK_LIBRARY_TYPE}
   src/workers.cpp
   src/scene.cpp
   src/bvh/build.cpp
+  src/bvh/huge.cpp
   src/shadow/grid.cpp
   src/render.cpp
   src/stream.cpp

@@ -6,6 +6,7 @@ find_package(PNG REQUIRED)
 # command, the tests and the benchmarks, so all three see the same scenes.
 add_library(raypack_tooling STATIC
   scenes/builtin_scenes.cpp
+  scenes/zoo_scenes.cpp
   scenes/scene_file.cpp
   image/image_file.cpp)
 target_include_directories(raypack_tooling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -4,6 +4,9 @@
 #include <xsimd/config/xsimd_config.hpp>
 
 #include "bvh/bvh.hpp"
+#include "scene.hpp"
+
+#include <algorithm>
 
 namespace raypack {
 
@@ -62,5 +65,34 @@ Isa resolved(Isa isa) {
 
 std::size_t bvh_crossover(Isa isa) { return detail::crossover_for(resolved(isa), detail::Workload::Render); }
 std::size_t bvh_stream_crossover(Isa isa) { return detail::crossover_for(resolved(isa), detail::Workload::Stream); }
+
+Status scene_shape(const Scene& scene, Isa isa, SceneShape* shape) {
+  if (shape == nullptr) return {StatusCode::InvalidArgument, "scene_shape: shape is null"};
+  if (!scene.committed()) return {StatusCode::NotCommitted, "scene_shape: scene is not committed"};
+  const detail::SceneData& d = scene.data();
+  SceneShape s;
+  s.spheres = d.sphere_count;
+  s.huge_spheres = d.huge.size();
+  s.typical_radius = detail::typical_radius(d.sphere_count, d.radius.data());
+  for (std::size_t i = 0; i < d.sphere_count; ++i) s.largest_radius = std::max(s.largest_radius, d.radius[i]);
+  if (d.bvh)
+    for (int k = 0; k < 3; ++k) s.box_lo[k] = d.bvh->root_lo[k], s.box_hi[k] = d.bvh->root_hi[k];
+  s.lights = d.light_count;
+  std::size_t filled = 0, listed = 0;
+  for (const detail::ShadowGrid& g : d.shadow_grids) {
+    s.grid_cells += std::size_t(g.nu) * g.nv;
+    for (std::size_t c = 0; c + 1 < g.cell_start.size(); ++c) {
+      const std::size_t n = g.cell_start[c + 1] - g.cell_start[c];
+      filled += n != 0, listed += n;
+      s.grid_longest_list = std::max(s.grid_longest_list, n);
+    }
+  }
+  s.grid_mean_list = filled != 0 ? double(listed) / double(filled) : 0.0;
+  const Isa on = resolved(isa);
+  s.render_uses_bvh = d.bvh && detail::uses_bvh(Accel::Auto, d.sphere_count, d.huge.size(), on, detail::Workload::Render);
+  s.stream_uses_bvh = d.bvh && detail::uses_bvh(Accel::Auto, d.sphere_count, d.huge.size(), on, detail::Workload::Stream);
+  *shape = s;
+  return {};
+}
 
 }  // namespace raypack

@@ -13,14 +13,15 @@ namespace raypack {
 namespace detail {
 
 SceneView view_of(const SceneData& d, Accel accel, Isa isa, Workload w) {
-  const Bvh* bvh = d.bvh && uses_bvh(accel, d.sphere_count, isa, w) ? d.bvh.get() : nullptr;
+  const Bvh* bvh = d.bvh && uses_bvh(accel, d.sphere_count, d.huge.size(), isa, w) ? d.bvh.get() : nullptr;
   return SceneView{d.sphere_count, d.padded_count, d.cx.data(), d.cy.data(), d.cz.data(),
                    d.radius.data(), d.radius2.data(), d.albedo_r.data(),
                    d.albedo_g.data(), d.albedo_b.data(), d.light_count, d.light_x.data(),
                    d.light_y.data(), d.light_z.data(), d.radiance_r.data(), d.radiance_g.data(),
                    d.radiance_b.data(), {d.background[0], d.background[1], d.background[2]}, bvh,
                    d.bvh ? d.bvh->root_lo : nullptr, d.bvh ? d.bvh->root_hi : nullptr,
-                   bvh ? d.shadow_grids.data() : nullptr, bvh ? d.shadow_grids.size() : 0};
+                   bvh ? d.shadow_grids.data() : nullptr, bvh ? d.shadow_grids.size() : 0,
+                   d.bvh ? d.huge.data() : nullptr, d.bvh ? d.huge.size() : 0};
 }
 
 }  // namespace detail
@@ -178,14 +179,16 @@ Status Scene::commit(unsigned build_threads) {
     d.radiance_b[i] = float(std::min(top, double(l.intensity) * l.color[2] * kInvPi));
   }
   try {
+    d.huge = detail::find_huge_spheres(n, d.radius.data());
     if (n > 0) d.bvh = detail::build_bvh(n, d.cx.data(), d.cy.data(), d.cz.data(), d.radius.data(),
-                                         d.radius2.data(), build_threads);
+                                         d.radius2.data(), build_threads, d.huge.data(), d.huge.size());
+    if (d.bvh && d.bvh->huge_count != d.huge.size()) d.huge.clear();
   } catch (const std::bad_alloc&) {
     return {StatusCode::OutOfMemory, "commit: out of memory building the BVH over " + std::to_string(n) + " spheres"};
   }
   try {
     if (d.bvh)
-      d.shadow_grids = detail::build_shadow_grids(d.bvh->spheres, d.lights.size(), d.light_x.data(),
+      d.shadow_grids = detail::build_shadow_grids(*d.bvh, d.lights.size(), d.light_x.data(),
                                                   d.light_y.data(), d.light_z.data());
   } catch (const std::bad_alloc&) {
     d.bvh.reset();

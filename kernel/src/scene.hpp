@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bvh/bvh.hpp"
+#include "bvh/huge.hpp"
 #include "memory.hpp"
 #include "shadow/grid.hpp"
 #include "raypack/raypack.hpp"
@@ -36,6 +37,9 @@ struct SceneData {
   // Built by commit() for any non-empty scene (Accel decides per call whether it is used).
   std::unique_ptr<Bvh> bvh;
   std::vector<ShadowGrid> shadow_grids;  ///< one per light, with the BVH
+  /// Scene indices (ascending) of the huge spheres (bvh/huge.hpp), which the
+  /// BVH's tree, the shadow grids' cells and the box below leave out.
+  std::vector<uint32_t> huge;
 };
 
 /// Read-only view the ISA kernels get (plain pointers, no allocator types).
@@ -49,11 +53,14 @@ struct SceneView {
   const float *radiance_r, *radiance_g, *radiance_b;
   float background[3];
   const Bvh* bvh;  ///< null: brute force
-  /// The spheres' box (the BVH's root box, built for every non-empty scene),
-  /// or null: brute-force kernels bound distances with it.
+  /// The box of every sphere but the huge ones (the BVH's root box, built
+  /// for every non-empty scene), or null: brute-force kernels bound
+  /// distances with it, and keep the huge spheres, which it does not hold.
   const float *box_lo, *box_hi;
   const ShadowGrid* shadow_grids;  ///< one per light, or null: with the BVH only
   std::size_t shadow_grid_count;
+  const uint32_t* huge = nullptr;  ///< scene indices (ascending) of the huge spheres
+  std::size_t huge_count = 0;
 };
 
 /// The view for one call on `isa` (resolved, not Auto); `accel` (and for

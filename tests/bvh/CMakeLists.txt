@@ -7,6 +7,7 @@ add_executable(raypack_bvh_tests
   test_bvh_agreement.cpp
   test_bvh_build.cpp
   test_bvh_degenerate.cpp
+  test_huge_spheres.cpp
   test_lane_helpers.cpp
   test_shadow_grid.cpp)
 target_link_libraries(raypack_bvh_tests PRIVATE raypack_test_support GTest::gtest_main)

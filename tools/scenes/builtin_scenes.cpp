@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "scene_desc.hpp"
+#include "zoo_scenes.hpp"
 
 namespace raypack::tools {
 
@@ -96,21 +97,29 @@ SceneDesc points_scene(std::size_t count, uint64_t seed) {
   return d;
 }
 
-const char* builtin_scene_names() { return "default, random-N, points-N (N spheres)"; }
+const char* builtin_scene_names() {
+  static const std::string names =
+      std::string("default, random-N, points-N, ") + zoo_scene_names() + " (N spheres)";
+  return names.c_str();
+}
 
 bool builtin_scene(const std::string& name, uint64_t seed, SceneDesc* desc) {
   if (name == "default") {
     *desc = default_scene();
     return true;
   }
-  for (const char* prefix : {"random-", "points-"}) {
+  // Longest prefixes first: "rtiow-bare-" before "rtiow-".
+  for (const char* prefix : {"random-", "points-", "rtiow-bare-", "rtiow-", "planet-", "clusters-", "line-",
+                             "overlap-", "radii-"}) {
     const std::string p(prefix);
     if (name.compare(0, p.size(), p) != 0) continue;
     const std::string digits = name.substr(p.size());
     if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
       return false;
     const std::size_t n = std::strtoul(digits.c_str(), nullptr, 10);
-    *desc = p == "random-" ? random_scene(n, seed) : points_scene(n, seed);
+    if (p == "random-") *desc = random_scene(n, seed);
+    else if (p == "points-") *desc = points_scene(n, seed);
+    else return zoo_scene(p, n, seed, desc);
     return true;
   }
   return false;

@@ -208,6 +208,27 @@ std::size_t bvh_crossover(Isa isa = Isa::Auto);
 /// nothing per tile: 128 spheres on the SIMD paths, 16 on the scalar one.
 std::size_t bvh_stream_crossover(Isa isa = Isa::Auto);
 
+/// What Accel::Auto looks at in a committed scene, and what it chose
+/// (docs/mixed-scales.md). Huge spheres (radius over 64 times the typical
+/// one, at most 8 of them) stay out of the BVH's tree and the shadow grids'
+/// cells and are tested on their own; Auto compares the other spheres'
+/// count with the crossover.
+struct SceneShape {
+  std::size_t spheres = 0;
+  std::size_t huge_spheres = 0;
+  float typical_radius = 0.f;   ///< the radius 7/8 of the spheres are below
+  float largest_radius = 0.f;
+  float box_lo[3] = {0.f, 0.f, 0.f}, box_hi[3] = {0.f, 0.f, 0.f};  ///< the spheres' box without the huge ones
+  std::size_t lights = 0;
+  std::size_t grid_cells = 0;        ///< the shadow grids' cells, all lights together
+  std::size_t grid_longest_list = 0; ///< the most spheres one cell lists
+  double grid_mean_list = 0.0;       ///< spheres listed per non-empty cell
+  bool render_uses_bvh = false;      ///< Auto's choice for renders on the given ISA
+  bool stream_uses_bvh = false;      ///< and for ray streams
+};
+/// The shape of a committed scene on `isa` (Auto: the path Auto picks).
+Status scene_shape(const Scene& scene, Isa isa, SceneShape* shape);
+
 const char* version();
 const char* xsimd_version();
 

@@ -453,20 +453,34 @@ float up(float v) { return step(v, true); }
 }  // namespace
 
 std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* cy, const float* cz,
-                               const float* radius, const float* radius2, unsigned threads) {
+                               const float* radius, const float* radius2, unsigned threads, const uint32_t* huge,
+                               std::size_t huge_count) {
   auto bvh = std::make_unique<Bvh>();
   if (count == 0 || count > BvhRef::kFirstMask) return count == 0 ? std::move(bvh) : nullptr;
+  if (huge_count >= count) huge_count = 0;  // the tree needs a sphere
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  BigVector<Prim> prims(count);
+  // The tree holds every sphere but the huge ones (ascending scene indices).
+  const std::size_t tree_count = count - huge_count;
+  BigVector<uint32_t> tree_ids(huge_count != 0 ? tree_count : 0);
+  for (std::size_t i = 0, h = 0, j = 0; huge_count != 0 && i < count; ++i) {
+    if (h < huge_count && huge[h] == i) {
+      ++h;
+    } else {
+      tree_ids[j++] = uint32_t(i);
+    }
+  }
+  BigVector<Prim> prims(tree_count);
   const float* centre[3] = {cx, cy, cz};
-  for_each_block(count, threads, [&](uint32_t begin, uint32_t end, unsigned) {
-    for (uint32_t i = begin; i < end; ++i) {
-      Prim& p = prims[i];
+  for_each_block(tree_count, threads, [&](uint32_t begin, uint32_t end, unsigned) {
+    for (uint32_t j = begin; j < end; ++j) {
+      const uint32_t i = huge_count != 0 ? tree_ids[j] : j;
+      Prim& p = prims[j];
       for (int k = 0; k < 3; ++k) p.lo[k] = down(centre[k][i] - radius[i]), p.hi[k] = up(centre[k][i] + radius[i]);
       p.id = i;
       p.pad = 0.f;
     }
   });
+  tree_ids = BigVector<uint32_t>{};
   const float* spheres[4] = {cx, cy, cz, radius};
   BigVector<Prim> scratch(count >= kBlockedRange && threads > 1 ? count : 0);
   Builder builder(prims, *bvh, spheres, scratch.data(), threads);
@@ -474,10 +488,13 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
   for (int k = 0; k < 3; ++k) bvh->root_lo[k] = all.box.lo[k], bvh->root_hi[k] = all.box.hi[k];
   builder.build_root(all);
   scratch = BigVector<Prim>{};
-  // The leaf rows: each sphere's floats by its scene index, then the padding
-  // (copies of the last sphere, never read as hits: lanes past a leaf's count
-  // are masked).
+  // The leaf rows: each sphere's floats by its scene index, the huge spheres
+  // after the tree's, then the padding (copies of the last sphere, never read
+  // as hits: lanes past a leaf's count are masked).
   BvhLeafSpheres& leaves = bvh->spheres;
+  bvh->tree_count = leaves.id.size();
+  for (std::size_t h = 0; h < huge_count; ++h) leaves.id.push_back(int32_t(huge[h]));
+  bvh->huge_count = huge_count;
   leaves.count = leaves.id.size();
   const std::size_t padded = leaves.count + BvhLeafSpheres::kPad;
   leaves.id.resize(padded, leaves.id.back());

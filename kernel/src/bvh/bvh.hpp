@@ -69,7 +69,12 @@ struct BvhLeafSpheres {
 
 struct Bvh {
   BigVector<BvhNode> nodes;  ///< nodes[0] is the root (if any sphere)
+  /// Rows [0, tree_count) are the tree's leaves; rows [tree_count,
+  /// tree_count + huge_count) the huge spheres (bvh/huge.hpp), which no node
+  /// holds and every traversal tests on its own.
   BvhLeafSpheres spheres;
+  std::size_t tree_count = 0, huge_count = 0;
+  /// The box of the tree's spheres (without the huge ones).
   float root_lo[3] = {0.f, 0.f, 0.f}, root_hi[3] = {0.f, 0.f, 0.f};
   std::size_t depth = 0;  ///< node levels, root = 1
 
@@ -77,11 +82,13 @@ struct Bvh {
 };
 
 /// Builds the tree over spheres [0, count) of SoA arrays (binned SAH) on up
-/// to `threads` threads (0: all cores). The tree is the same bytes for any
-/// thread count. Throws std::bad_alloc when memory runs out.
+/// to `threads` threads (0: all cores), leaving out the huge spheres
+/// huge[0, huge_count) (ascending scene indices), whose rows follow the
+/// tree's. The tree is the same bytes for any thread count. Throws
+/// std::bad_alloc when memory runs out.
 std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* cy,
                                const float* cz, const float* radius, const float* radius2,
-                               unsigned threads);
+                               unsigned threads, const uint32_t* huge = nullptr, std::size_t huge_count = 0);
 
 /// What a call does with the scene: renders cull per 16x16 tile (brute
 /// force: tile_cull.hpp and shadow/tile_casters.hpp; the BVH: tile scenes,
@@ -111,12 +118,14 @@ inline std::size_t crossover_for(Isa isa, Workload w = Workload::Render) {
   return isa == Isa::Scalar ? kBvhCrossoverScalar : isa == Isa::Avx2 ? kBvhCrossoverAvx2 : kBvhCrossoverAvx512;
 }
 
-/// Whether `accel` (Auto resolved by the sphere count, for the ISA the call
-/// runs on and what it does) uses the BVH.
-inline bool uses_bvh(Accel accel, std::size_t sphere_count, Isa isa, Workload w) {
+/// Whether `accel` uses the BVH. Auto looks at the scene's shape: the
+/// spheres other than the huge ones (bvh/huge.hpp), which brute force and
+/// the BVH both test on their own for every ray, against the crossover of
+/// the ISA the call runs on and what it does.
+inline bool uses_bvh(Accel accel, std::size_t sphere_count, std::size_t huge_count, Isa isa, Workload w) {
   if (accel == Accel::Brute) return false;
   if (accel == Accel::Bvh) return true;
-  return sphere_count > crossover_for(isa, w);
+  return sphere_count - huge_count > crossover_for(isa, w);
 }
 
 }  // namespace raypack::detail

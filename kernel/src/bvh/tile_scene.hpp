@@ -38,7 +38,8 @@ struct TileScene {
 /// Fills `out` with the spheres of `bvh` the tile's rays (pyramid `p` from
 /// the camera origin) can reach; false when there are more than kMax. The
 /// slack of tile_planes is taken relative to the L1 reach of the root box
-/// from the origin, which bounds |c - o|_1 + r for every sphere.
+/// from the origin, which bounds |c - o|_1 + r for every sphere of the tree;
+/// the huge spheres get their own.
 template <class Method, class Lane>
 inline bool bvh_tile_scene(const detail::Bvh& bvh, const detail::CameraFrame& cam, const TilePlanes& p,
                            TileScene& out) {
@@ -97,6 +98,18 @@ inline bool bvh_tile_scene(const detail::Bvh& bvh, const detail::CameraFrame& ca
       if (node.count - c < CW) bits &= (1u << (node.count - c)) - 1u;
       for (; bits != 0; bits &= bits - 1) stack[top++] = node.child[c + uint32_t(__builtin_ctz(bits))];
     }
+  }
+  // The huge spheres, which no node holds, by tile_spheres' own test
+  // (tile_cull.hpp): the slack relative to this sphere's reach.
+  for (std::size_t at = bvh.tree_count; at < bvh.tree_count + bvh.huge_count; ++at) {
+    const float fx = o[0] - bvh.spheres.cx[at], fy = o[1] - bvh.spheres.cy[at], fz = o[2] - bvh.spheres.cz[at];
+    const float r = bvh.spheres.radius[at];
+    const float within = r + p.slack * (((std::fabs(fx) + std::fabs(fy)) + std::fabs(fz)) + r);
+    bool keep = true;
+    for (int j = 0; j < 4; ++j) keep = keep && (p.nx[j] * fx + p.ny[j] * fy + p.nz[j] * fz) <= within;
+    if (!keep) continue;
+    if (count == TileScene::kMax) return false;
+    pos[count++] = uint32_t(at);
   }
   // Scene index order (the brute-force tie rule), then the rows.
   std::sort(pos, pos + count, [&](uint32_t a, uint32_t b) { return bvh.spheres.id[a] < bvh.spheres.id[b]; });

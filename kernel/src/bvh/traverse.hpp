@@ -117,6 +117,34 @@ struct BvhStackEntry {
 };
 inline constexpr std::size_t kBvhStackSize = detail::kBvhMaxDepth * (detail::kBvhWidth - 1) + 1;
 
+/// Nearest hit of the packet among the huge spheres (rows after the tree's),
+/// with the traversal's tie rule. Tested first: the ground they usually are
+/// bounds every lane's t before the tree is walked.
+template <class Method, class Lane>
+inline void huge_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPacket<Lane>& hit) {
+  for (std::size_t i = bvh.tree_count; i < bvh.tree_count + bvh.huge_count; ++i) {
+    Lane t = r.tmax;
+    MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(bvh.spheres, i), next_up(hit.t), t);
+    if (!any(m)) continue;
+    const Lane id(id_bits(bvh.spheres.id[i]));
+    m = m && ((t < hit.t) || (id < hit.id));
+    hit.t = select(m, t, hit.t);
+    hit.id = select(m, id, hit.id);
+  }
+}
+
+/// Lanes of the packet some huge sphere other than `skip` blocks.
+template <class Method, class Lane>
+inline MaskOf<Lane> huge_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& r, int32_t skip) {
+  MaskOf<Lane> blocked = no_lanes<Lane>();
+  for (std::size_t i = bvh.tree_count; i < bvh.tree_count + bvh.huge_count; ++i) {
+    if (bvh.spheres.id[i] == skip) continue;
+    Lane t = r.tmax;
+    blocked = blocked || Method::intersect(r, broadcast_leaf_sphere<Lane>(bvh.spheres, i), r.tmax, t);
+  }
+  return blocked;
+}
+
 /// Nearest hit through the BVH. Among equal t the lowest sphere index wins,
 /// as in brute force: a sphere at exactly the current t is accepted when its
 /// index is lower, and boxes are entered up to and including the current t.
@@ -125,6 +153,7 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
   if (bvh.nodes.empty()) return;
   const MaskOf<Lane> live = active(r);
   if (!any(live)) return;
+  if (bvh.huge_count != 0) huge_nearest<Method>(bvh, r, hit);
   const BoxFrame<Lane> frame = box_frame<Method>(bvh, r);
   const Beam beam = make_beam(frame.org, frame.inv, frame.widen, r.tmin, live);
   if (!beam_pays<Lane>(bvh, beam)) {
@@ -186,10 +215,9 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
   }
 }
 
-/// Lanes for which some sphere lies in [tmin, tmax); a lane drops out (its t
-/// range emptied) at its first blocker, the packet once every lane is done.
+/// bvh_occluded over the tree's spheres only.
 template <class Method, class Lane>
-inline MaskOf<Lane> bvh_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& r, int32_t skip = -1) {
+inline MaskOf<Lane> bvh_occluded_tree(const detail::Bvh& bvh, const RayPacket<Lane>& r, int32_t skip) {
   const MaskOf<Lane> inactive = lanes_not(active(r));
   MaskOf<Lane> blocked = no_lanes<Lane>();
   if (bvh.nodes.empty() || all(inactive)) return blocked;
@@ -236,6 +264,20 @@ inline MaskOf<Lane> bvh_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& 
     }
   }
   return blocked;
+}
+
+/// Lanes for which some sphere lies in [tmin, tmax): the huge spheres first,
+/// then the tree for the lanes they leave open; a lane drops out (its t
+/// range emptied) at its first blocker, the packet once every lane is done.
+template <class Method, class Lane>
+inline MaskOf<Lane> bvh_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& r, int32_t skip = -1) {
+  if (bvh.huge_count == 0) return bvh_occluded_tree<Method>(bvh, r, skip);
+  const MaskOf<Lane> blocked = huge_occluded<Method>(bvh, r, skip);
+  const MaskOf<Lane> open = active(r) && lanes_not(blocked);
+  if (!any(open)) return blocked;
+  const Lane inf(std::numeric_limits<float>::infinity());
+  const RayPacket<Lane> rest = {r.org, r.dir, select(open, r.tmin, inf), select(open, r.tmax, -inf)};
+  return blocked || bvh_occluded_tree<Method>(bvh, rest, skip);
 }
 
 }  // namespace raypack::RAYPACK_ISA

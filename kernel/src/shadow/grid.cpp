@@ -22,8 +22,8 @@ struct Projected {
   double u, v, r;  ///< centre in the plane, widened radius
 };
 
-ShadowGrid build_one(const BvhLeafSpheres& leaves, const float to_light[3], const double box_lo[3],
-                     const double box_hi[3]) {
+ShadowGrid build_one(const BvhLeafSpheres& leaves, std::size_t tree_count, const float to_light[3],
+                     const double box_lo[3], const double box_hi[3]) {
   const std::size_t count = leaves.count;
   const float *cx = leaves.cx.data(), *cy = leaves.cy.data(), *cz = leaves.cz.data(), *radius = leaves.radius.data();
   ShadowGrid g;
@@ -59,14 +59,17 @@ ShadowGrid build_one(const BvhLeafSpheres& leaves, const float to_light[3], cons
 
   BigVector<Projected> p(count);
   double umin = std::numeric_limits<double>::infinity(), vmin = umin, umax = -umin, vmax = -umin;
+  // The grid spans the tree's spheres only: the huge ones (rows from
+  // tree_count on) go to the big list, and would stretch the cells.
   for (std::size_t i = 0; i < count; ++i) {
     const double x = cx[i], y = cy[i], z = cz[i];
     p[i] = {shadow_grid_project(e1, x, y, z), shadow_grid_project(e2, x, y, z), double(radius[i]) + margin};
+    if (i >= tree_count) continue;
     umin = std::min(umin, p[i].u - p[i].r), umax = std::max(umax, p[i].u + p[i].r);
     vmin = std::min(vmin, p[i].v - p[i].r), vmax = std::max(vmax, p[i].v + p[i].r);
   }
   const double wu = umax - umin, wv = vmax - vmin;
-  double cell = std::sqrt(wu * wv / (kCellsPerSphere * double(count)));
+  double cell = std::sqrt(wu * wv / (kCellsPerSphere * double(tree_count)));
   cell = std::max({cell, wu / kMaxCellsPerAxis, wv / kMaxCellsPerAxis, 1e-300});
   g.u0 = umin, g.v0 = vmin, g.inv_cell = 1.0 / cell;
   g.nu = uint32_t(std::min(kMaxCellsPerAxis, std::floor(wu * g.inv_cell))) + 1;
@@ -83,15 +86,15 @@ ShadowGrid build_one(const BvhLeafSpheres& leaves, const float to_light[3], cons
                 shadow_grid_cell(q.v - q.r, g.v0, g.inv_cell, g.nv),
                 shadow_grid_cell(q.v + q.r, g.v0, g.inv_cell, g.nv)};
   };
-  auto is_big = [](const Span& s) {
-    return uint64_t(s.u1 - s.u0 + 1) * uint64_t(s.v1 - s.v0 + 1) > kMaxCellsPerSphere;
+  auto is_big = [&](std::size_t i, const Span& s) {
+    return i >= tree_count || uint64_t(s.u1 - s.u0 + 1) * uint64_t(s.v1 - s.v0 + 1) > kMaxCellsPerSphere;
   };
   const std::size_t cells = std::size_t(g.nu) * g.nv;
   g.cell_start.assign(cells + 1, 0);
   uint64_t listed = 0;
   for (std::size_t i = 0; i < count; ++i) {
     const Span s = span(p[i]);
-    if (is_big(s)) {
+    if (is_big(i, s)) {
       ++g.big_count;
       continue;
     }
@@ -111,7 +114,7 @@ ShadowGrid build_one(const BvhLeafSpheres& leaves, const float to_light[3], cons
   std::size_t nbig = 0;
   for (std::size_t i = 0; i < count; ++i) {
     const Span s = span(p[i]);
-    if (is_big(s)) {
+    if (is_big(i, s)) {
       g.big[nbig++] = int32_t(i);
       continue;
     }
@@ -123,13 +126,18 @@ ShadowGrid build_one(const BvhLeafSpheres& leaves, const float to_light[3], cons
 
 }  // namespace
 
-std::vector<ShadowGrid> build_shadow_grids(const BvhLeafSpheres& leaves, std::size_t light_count,
-                                           const float* light_x, const float* light_y, const float* light_z) {
+std::vector<ShadowGrid> build_shadow_grids(const Bvh& bvh, std::size_t light_count, const float* light_x,
+                                           const float* light_y, const float* light_z) {
   std::vector<ShadowGrid> grids;
-  const std::size_t count = leaves.count;
+  const BvhLeafSpheres& leaves = bvh.spheres;
+  const std::size_t count = bvh.tree_count;
   if (count == 0) return grids;
   const float *cx = leaves.cx.data(), *cy = leaves.cy.data(), *cz = leaves.cz.data(), *radius = leaves.radius.data();
-  // The spheres' box, widened by 2^-10 of its size (origins just off a surface stay inside).
+  // The tree's spheres' box, widened by 2^-10 of its size (origins just off
+  // a surface stay inside). With huge spheres it is widened by its largest
+  // side instead: the shadow rays from a ground around the small spheres
+  // start outside their box, and the margin this costs is a few times the
+  // box's, not the ground's.
   double lo[3], hi[3];
   const float* c[3] = {cx, cy, cz};
   for (int k = 0; k < 3; ++k) {
@@ -137,14 +145,15 @@ std::vector<ShadowGrid> build_shadow_grids(const BvhLeafSpheres& leaves, std::si
     for (std::size_t i = 0; i < count; ++i)
       lo[k] = std::min(lo[k], double(c[k][i]) - radius[i]), hi[k] = std::max(hi[k], double(c[k][i]) + radius[i]);
   }
+  const double side = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
   for (int k = 0; k < 3; ++k) {
-    const double pad = (hi[k] - lo[k]) * 0x1p-10 + 1e-30;
+    const double pad = bvh.huge_count != 0 ? side : (hi[k] - lo[k]) * 0x1p-10 + 1e-30;
     lo[k] -= pad, hi[k] += pad;
   }
   grids.reserve(light_count);
   for (std::size_t l = 0; l < light_count; ++l) {
     const float to_light[3] = {light_x[l], light_y[l], light_z[l]};
-    grids.push_back(build_one(leaves, to_light, lo, hi));
+    grids.push_back(build_one(leaves, count, to_light, lo, hi));
   }
   return grids;
 }

@@ -37,15 +37,17 @@ struct ShadowGrid {
   double e1[3] = {0, 0, 0}, e2[3] = {0, 0, 0};  ///< orthonormal basis of the plane across dir
   double u0 = 0, v0 = 0, inv_cell = 0;  ///< cell of u: (u - u0)·inv_cell clamped to [0, nu - 1], truncated; v alike
   uint32_t nu = 0, nv = 0;              ///< cells per axis; 0: no grid (too many listings), the BVH serves the light
-  /// Origins outside this box (the spheres' box) are not served: the margin
-  /// assumes an origin within the box's diagonal of every centre.
+  /// Origins outside this box (the tree's spheres' box, widened) are not
+  /// served: the margin assumes an origin within the box's diagonal of every
+  /// listed centre (the big list's spheres are tested exactly).
   float box_lo[3] = {0.f, 0.f, 0.f}, box_hi[3] = {0.f, 0.f, 0.f};
   BigVector<uint32_t> cell_start;  ///< nu·nv + 1 offsets into ids
   /// The spheres of each cell as positions in the BVH's leaf rows (Bvh::spheres),
   /// ascending: neighbours in space are neighbours there, so a cell's
   /// spheres share cache lines, which scene indices in random order would not.
   BigVector<int32_t> ids;
-  /// Spheres whose disc spans too many cells to list (a ground sphere): every ray tests them.
+  /// Spheres whose disc spans too many cells to list, and the huge ones (a
+  /// ground sphere, bvh/huge.hpp): every ray tests them.
   BigVector<int32_t> big;
   std::size_t big_count = 0;
 
@@ -75,9 +77,9 @@ static inline uint32_t shadow_grid_cell(double w, double w0, double inv_cell, ui
 }
 
 /// One grid per light (to-light directions light_x/y/z[l], unit) over the
-/// spheres of `leaves` (the BVH's leaf rows). Throws std::bad_alloc when
-/// memory runs out.
-std::vector<ShadowGrid> build_shadow_grids(const BvhLeafSpheres& leaves, std::size_t light_count,
-                                           const float* light_x, const float* light_y, const float* light_z);
+/// spheres of the BVH's leaf rows: the cells span the tree's spheres, the
+/// huge ones are in the big list. Throws std::bad_alloc when memory runs out.
+std::vector<ShadowGrid> build_shadow_grids(const Bvh& bvh, std::size_t light_count, const float* light_x,
+                                           const float* light_y, const float* light_z);
 
 }  // namespace raypack::detail

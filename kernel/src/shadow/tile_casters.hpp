@@ -95,10 +95,12 @@ inline bool tile_casters(const detail::SceneView& s, const OriginBox<Lane>* boxe
         return false;
     const float dir[3] = {s.light_x[l], s.light_y[l], s.light_z[l]};
     const Beam beam = parallel_beam_of_box<Method>(s, olo, ohi, dir, 0.f);
+    // The huge spheres are kept whatever the beam says (parallel.hpp).
+    std::size_t next_huge = 0;
     if constexpr (kWidth<Lane> == 1) {
       for (uint32_t i = 0; i < s.sphere_count; ++i) {
         const float centre[3] = {s.cx[i], s.cy[i], s.cz[i]};
-        if (!beam_reaches_sphere(beam, centre, s.radius[i], inf)) continue;
+        if (huge_run_bits(s, i, 1, &next_huge) == 0 && !beam_reaches_sphere(beam, centre, s.radius[i], inf)) continue;
         if (n == TileCasters::kMax) return false;
         out.index[n++] = i;
       }
@@ -106,8 +108,9 @@ inline bool tile_casters(const detail::SceneView& s, const OriginBox<Lane>* boxe
       constexpr uint32_t kRun = uint32_t(detail::kBvhMaxLeaf);
       for (uint32_t first = 0; first < s.sphere_count; first += kRun) {
         const uint32_t count = uint32_t(std::min<std::size_t>(kRun, s.sphere_count - first));
-        for (uint32_t bits = beam_spheres<Lane>(beam, s.cx, s.cy, s.cz, s.radius, first, count, inf); bits != 0;
-             bits &= bits - 1) {
+        for (uint32_t bits = beam_spheres<Lane>(beam, s.cx, s.cy, s.cz, s.radius, first, count, inf) |
+                             huge_run_bits(s, first, count, &next_huge);
+             bits != 0; bits &= bits - 1) {
           if (n == TileCasters::kMax) return false;
           out.index[n++] = first + uint32_t(__builtin_ctz(bits));
         }
