@@ -152,7 +152,9 @@ void register_baseline_families() {
 #ifdef RAYPACK_BENCH_HAVE_EMBREE
   // Embree has its BVH and runs at every size; the reference it is checked
   // against is raypack's brute force where affordable, else raypack's BVH.
-  for (const std::string& scene : cfg.render_scenes)
+  std::vector<std::string> scenes = cfg.render_scenes;
+  scenes.insert(scenes.end(), cfg.zoo_scenes.begin(), cfg.zoo_scenes.end());
+  for (const std::string& scene : scenes)
     for (embree::Api api : kApis)
       for (unsigned threads : cfg.thread_counts) {
         const std::string name = bench_name("render", "embree", embree::api_name(api), scene, threads);

@@ -25,7 +25,7 @@ std::string variant(Isa isa, Method method, Accel accel) {
 /// The BVH runs for every method's stable variant; in the short suite only
 /// where it is the choice Accel::Auto would make (more than a few spheres).
 bool wanted(Accel accel, Method method, const std::string& scene) {
-  if (accel == Accel::Brute) return true;
+  if (accel == Accel::Brute || accel == Accel::Auto) return true;
   if (method != Method::Stable) return false;
   return suite().size == SuiteSize::Full || scene_sphere_count(scene) >= 64;
 }
@@ -67,6 +67,13 @@ void bm_render(benchmark::State& state, std::string scene_name, Isa isa, Method 
   }
   report_frame(state, {stats.primary_rays, stats.shadow_rays}, shadows);
   label_reference(state, s.reference_accel);
+  // What Accel::Auto looks at in this scene, and what it picks here.
+  SceneShape shape;
+  if (scene_shape(s.scene, isa, &shape).ok()) {
+    state.counters["huge_spheres"] = double(shape.huge_spheres);
+    state.counters["grid_longest_list"] = double(shape.grid_longest_list);
+    state.counters["auto_uses_bvh"] = shape.render_uses_bvh ? 1.0 : 0.0;
+  }
 }
 
 void bm_intersect(benchmark::State& state, std::string scene_name, Isa isa, Method method, Accel accel,
@@ -195,6 +202,15 @@ void register_raypack_families() {
                                                   name);
             });
       }
+  // The zoo: stable on the SIMD paths, brute force, the BVH and Auto's choice.
+  for (const std::string& scene : cfg.zoo_scenes)
+    for (Isa isa : {Isa::Avx2, Isa::Avx512})
+      for (Accel accel : {Accel::Brute, Accel::Bvh, Accel::Auto})
+        for (unsigned threads : cfg.thread_counts)
+          add("render", scene, isa, Method::Stable, accel, threads, 1.0, [&](const std::string& name) {
+            return benchmark::RegisterBenchmark(name.c_str(), bm_render, scene, isa, Method::Stable, accel, true,
+                                                threads, name);
+          });
   // Shading without occlusion rays: primary rays, nearest hit and Lambert's law only.
   for (const std::string& scene : cfg.method_scenes)
     for (Isa isa : kIsas)

@@ -18,6 +18,7 @@ SuiteConfig make_suite(SuiteSize size) {
     c.method_scenes = {"default"};
     c.stream_scenes = {"random-256"};
     c.build_scenes = {"random-65536", "random-1048576"};
+    c.zoo_scenes = {"rtiow-1024", "rtiow-bare-1024", "planet-1024"};
     c.max_frame_seconds = 3.0;
   } else {
     // 65,536 spheres and more run through the BVH (raypack's and Embree's);
@@ -31,6 +32,10 @@ SuiteConfig make_suite(SuiteSize size) {
     c.stream_scenes = {"random-1",   "random-8",    "random-64",   "random-256",
                        "random-512", "random-4096", "random-65536"};
     c.build_scenes = {"random-4096", "random-65536", "random-1048576"};
+    // Each shape of the zoo from 500 spheres to a million; rtiow's sizes are
+    // squares (its grid's side is the root), 484 being the book's own scene.
+    for (const char* shape : {"rtiow-", "rtiow-bare-", "planet-", "clusters-", "line-", "overlap-", "radii-"})
+      for (const char* n : {"484", "6400", "57600", "1000000"}) c.zoo_scenes.push_back(std::string(shape) + n);
     c.max_frame_seconds = 12.0;
   }
   return c;

@@ -17,6 +17,9 @@ enum class SuiteSize { Short, Full };
 struct SuiteConfig {
   SuiteSize size = SuiteSize::Short;
   std::vector<std::string> render_scenes;     ///< the whole-render and shading families
+  /// The scene zoo (mixed scales, uneven layouts; tools/scenes/zoo_scenes.hpp):
+  /// whole renders, stable only, beside Embree, Accel::Auto included.
+  std::vector<std::string> zoo_scenes;
   std::vector<std::string> method_scenes;     ///< where naive/geometric/precise also run
   std::vector<std::string> stream_scenes;     ///< intersection and occlusion families
   std::vector<std::string> build_scenes;      ///< scene build (spheres in, BVH built)

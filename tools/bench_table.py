@@ -20,11 +20,12 @@ FAMILY_ORDER = ["render", "shade", "intersect", "occlude"]
 
 
 def scene_key(scene):
-    """default last, points after random, random by sphere count."""
+    """random by sphere count, then points, default, and the zoo's shapes (each by sphere count)."""
     if scene == "default":
-        return (2, 0)
+        return (2, "", 0)
     kind, _, n = scene.rpartition("-")
-    return (1 if kind == "points" else 0, int(n) if n.isdigit() else 0)
+    rank = {"random": 0, "points": 1}.get(kind, 3)
+    return (rank, kind if rank == 3 else "", int(n) if n.isdigit() else 0)
 
 
 def sphere_count(scene):

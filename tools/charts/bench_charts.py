@@ -5,6 +5,9 @@
                        per path and baseline (whole render of random-N, one thread)
   simd_speedup.png     raypack's SIMD speed-up over its scalar path, per ISA,
                        for every scene of the render and intersection families
+  zoo_rays_vs_spheres.png  the scene zoo (mixed scales, uneven layouts): one
+                       panel per shape, rays per second against sphere count,
+                       raypack's brute force, BVH and Auto against Embree
 
 usage: tools/charts/bench_charts.py RESULTS.json [OUTPUT_DIR]   (default: next to RESULTS.json)
 """
@@ -115,6 +118,55 @@ def simd_speedup(results, context, out_path, threads=1):
     return len(bars)
 
 
+ZOO_SHAPES = ("rtiow", "rtiow-bare", "planet", "clusters", "line", "overlap", "radii")
+
+
+def zoo_panels(results, context, out_path, threads=1):
+    panels = {}  # shape -> path -> [(n, rays/s)]
+    for (family, scene, t), group in results.items():
+        kind, _, digits = scene.rpartition("-")
+        if family != "render" or t != threads or kind not in ZOO_SHAPES or not digits.isdigit():
+            continue
+        for path, entry in group.items():
+            if path.startswith("raypack ") and ".stable." not in path:
+                continue
+            panels.setdefault(kind, {}).setdefault(path, []).append((int(digits), entry["items_per_second"]))
+    shapes = [k for k in ZOO_SHAPES if k in panels]
+    if not shapes:
+        return 0
+    cols = 2 if len(shapes) > 1 else 1
+    rows = (len(shapes) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(7 * cols, 3.6 * rows), squeeze=False)
+    for ax, shape in zip([a for row in axes for a in row], shapes):
+        for path in sorted(panels[shape], key=lambda p: (p.split()[0] != "raypack", p)):
+            pts = sorted(panels[shape][path])
+            impl, variant = path.split()
+            if impl == "raypack":
+                isa, _, accel = variant.split(".")
+                style = {"brute": "-", "bvh": "-.", "auto": "-"}[accel]
+                width = 5 if accel == "auto" else 1.5
+                alpha = 0.35 if accel == "auto" else 1.0
+                ax.plot([p[0] for p in pts], [p[1] for p in pts], style, color=COLOURS.get(isa), marker="o",
+                        linewidth=width, alpha=alpha, label=f"raypack {isa} {accel}")
+            else:
+                st, colour = line_style(path)
+                ax.plot([p[0] for p in pts], [p[1] for p in pts], st, color=colour, marker="o", label=path)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_title(f"{shape}-N", fontsize=10)
+        ax.set_xlabel("spheres")
+        ax.set_ylabel("rays/s (primary + shadow)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=6)
+    for ax in [a for row in axes for a in row][len(shapes):]:
+        ax.axis("off")
+    fig.suptitle(f"Scene zoo, whole render, {threads} thread(s)\n{context.get('cpu_model', '')}", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out_path, dpi=100)
+    plt.close(fig)
+    return sum(len(v) for p in panels.values() for v in p.values())
+
+
 def main(argv):
     if len(argv) not in (2, 3):
         print(__doc__.strip(), file=sys.stderr)
@@ -131,6 +183,9 @@ def main(argv):
     b = os.path.join(out_dir, "simd_speedup.png")
     n = simd_speedup(results, context, b)
     print(f"bench_charts: wrote {b} ({n} bars)")
+    c = os.path.join(out_dir, "zoo_rays_vs_spheres.png")
+    n = zoo_panels(results, context, c)
+    print(f"bench_charts: wrote {c} ({n} points)" if n else "bench_charts: no zoo results, no zoo chart")
     return 0
 
 
