@@ -66,6 +66,12 @@ double brute_force_frame_seconds(const std::string& scene, double tests_per_seco
 
 bool reference_brute_force_ok(const std::string& scene) {
   constexpr double kReferenceFrames = 3.0;
+  // The zoo's larger scenes take the BVH's image (tests/bvh/test_huge_spheres.cpp
+  // holds it to unculled brute force bit for bit on every zoo shape): their
+  // brute-force reference over every sphere would take minutes.
+  constexpr std::size_t kZooBruteReferenceMax = 16384;
+  for (const std::string& zoo : suite().zoo_scenes)
+    if (zoo == scene && scene_sphere_count(scene) > kZooBruteReferenceMax) return false;
   return brute_force_frame_seconds(scene, kAvx512TestsPerSecond, all_cores()) <=
          kReferenceFrames * suite().max_frame_seconds;
 }

@@ -104,21 +104,22 @@ SceneDesc clusters_scene(std::size_t count, uint64_t seed) {
   SceneDesc d;
   d.name = "clusters-" + std::to_string(count);
   SplitMix64 rng{seed};
-  // Sixteen balls of radius 1, a 4x4 grid 100 apart; radii shrink with the
+  // Sixteen balls of radius 4, a 4x4 grid 100 apart; radii shrink with the
   // count so each ball stays about equally full.
   constexpr int kSide = 4;
+  constexpr float kBall = 4.f;
   const std::size_t per = std::max<std::size_t>(1, count / (kSide * kSide));
-  const float r = 0.25f * std::cbrt(8.f / float(per));
+  const float r = std::min(1.2f, kBall * 0.25f * std::cbrt(8.f / float(per)));
   for (std::size_t i = 0; i < count; ++i) {
     const std::size_t c = i % (kSide * kSide);
     const float cx = (float(c % kSide) - 1.5f) * 100.f, cy = (float(c / kSide) - 1.5f) * 100.f;
     float dir[3];
     random_direction(rng, dir);
-    const float at = std::cbrt(rng.uniform());
-    d.spheres.push_back(sphere_at(cx + dir[0] * at, cy + dir[1] * at, dir[2] * at, std::min(r, 0.3f), rng));
+    const float at = kBall * std::cbrt(rng.uniform());
+    d.spheres.push_back(sphere_at(cx + dir[0] * at, cy + dir[1] * at, dir[2] * at, r, rng));
   }
   d.lights = {light_along(-1.f, -1.f, -1.f, 6.f)};
-  d.camera = camera_at(30.f, 20.f, 420.f, 0.f, 0.f, 0.f, 45.f);
+  d.camera = camera_at(20.f, 15.f, 380.f, 0.f, 0.f, 0.f, 50.f);
   return d;
 }
 

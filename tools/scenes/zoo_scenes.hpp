@@ -16,7 +16,7 @@ SceneDesc rtiow_scene(std::size_t count, uint64_t seed, bool ground);
 /// An Earth-sized sphere seen from 1.7 above its surface, count - 1 small
 /// spheres resting on it ahead of the camera.
 SceneDesc planet_scene(std::size_t count, uint64_t seed);
-/// Sixteen tight balls of spheres, 100 apart.
+/// Sixteen tight balls (radius 4) of spheres, 100 apart.
 SceneDesc clusters_scene(std::size_t count, uint64_t seed);
 /// Spheres one unit apart along a line, seen from near its start.
 SceneDesc line_scene(std::size_t count, uint64_t seed);

@@ -43,9 +43,13 @@ inline uint32_t mask_bits(const xsimd::batch_bool<float, A>& m) {
 }
 
 /// The packet as a beam: origin and reciprocal-direction intervals over its
-/// live lanes, the widening per axis, and its t range.
+/// live lanes, the widening per axis per unit of reach, and its t range. A
+/// box is widened by the method's margin times its own reach, the greatest
+/// L1 distance from an origin of the beam to a point of the box (which
+/// bounds |c - o| for every sphere inside): boxes near the origin get a
+/// margin as small as they are, however far the scene extends.
 struct Beam {
-  float olo[3], ohi[3], ilo[3], ihi[3], widen[3];
+  float olo[3], ohi[3], ilo[3], ihi[3], scale[3];
   float tmin;
   bool coherent;  ///< every axis has one direction sign (else interval products lose all culling)
   // When coherent, per axis: the node row (BvhNode's lo_x, hi_x, lo_y, ...)
@@ -55,20 +59,20 @@ struct Beam {
 };
 
 template <class Lane>
-inline Beam make_beam(const Vec3<Lane>& org, const Vec3<Lane>& inv, const Vec3<Lane>& widen,
+inline Beam make_beam(const Vec3<Lane>& org, const Vec3<Lane>& inv, const Vec3<Lane>& scale,
                       const Lane& tmin, const MaskOf<Lane>& live) {
   const Lane inf(std::numeric_limits<float>::infinity());
   Beam b;
   const Lane* o[3] = {&org.x, &org.y, &org.z};
   const Lane* v[3] = {&inv.x, &inv.y, &inv.z};
-  const Lane* w[3] = {&widen.x, &widen.y, &widen.z};
+  const Lane* w[3] = {&scale.x, &scale.y, &scale.z};
   b.coherent = true;
   for (int k = 0; k < 3; ++k) {
     b.olo[k] = reduce_min(select(live, *o[k], inf));
     b.ohi[k] = reduce_max(select(live, *o[k], -inf));
     b.ilo[k] = reduce_min(select(live, *v[k], inf));
     b.ihi[k] = reduce_max(select(live, *v[k], -inf));
-    b.widen[k] = reduce_max(select(live, *w[k], -inf));
+    b.scale[k] = reduce_max(select(live, *w[k], -inf));
     b.coherent = b.coherent && (b.ilo[k] > 0.f || b.ihi[k] < 0.f);
     const bool up = b.ilo[k] > 0.f;
     b.entry_row[k] = uint32_t(2 * k) + (up ? 0u : 1u), b.exit_row[k] = uint32_t(2 * k) + (up ? 1u : 0u);
@@ -76,6 +80,18 @@ inline Beam make_beam(const Vec3<Lane>& org, const Vec3<Lane>& inv, const Vec3<L
   }
   b.tmin = reduce_min(select(live, tmin, inf));
   return b;
+}
+
+/// Along axis k, the greatest distance from an origin of the beam to the
+/// box between its entry and exit planes (lo and hi in some order):
+/// max(hi - olo, ohi - lo). Rounded to nearest, which the margin's room
+/// (bvh/margin.hpp) and the scale's 2^-10 (box_frame) cover.
+template <class C>
+inline C box_reach(const Beam& b, int k, const C& entry_plane, const C& exit_plane) {
+  const bool up = (b.entry_row[k] & 1u) == 0u;  // entry at the lo plane (make_beam)
+  const C& lo = up ? entry_plane : exit_plane;
+  const C& hi = up ? exit_plane : entry_plane;
+  return xsimd::max(hi - C(b.olo[k]), C(b.ohi[k]) - lo);
 }
 
 /// Bits of the children some ray of the beam may enter within [tmin, tlimit];
@@ -99,13 +115,21 @@ inline uint32_t beam_children(const Beam& b, const detail::BvhNode& node, float 
   const float* rows = node.lo_x;
   uint32_t bits = 0;
   for (std::size_t c = 0; c < node.count; c += CW) {
-    C tnear(b.tmin), tfar(tlimit);
+    C entry_t[3], exit_t[3], reach(0.f);
     for (int k = 0; k < 3; ++k) {
       const C ilo(b.ilo[k]), ihi(b.ihi[k]);
-      const C entry = load<C>(rows + b.entry_row[k] * detail::kBvhWidth + c) - C(b.entry_org[k]);
-      const C exit = load<C>(rows + b.exit_row[k] * detail::kBvhWidth + c) - C(b.exit_org[k]);
-      tnear = max(tnear, min(entry * ilo, entry * ihi) - C(b.widen[k]));
-      tfar = min(tfar, max(exit * ilo, exit * ihi) + C(b.widen[k]));
+      const C entry_plane = load<C>(rows + b.entry_row[k] * detail::kBvhWidth + c);
+      const C exit_plane = load<C>(rows + b.exit_row[k] * detail::kBvhWidth + c);
+      const C entry = entry_plane - C(b.entry_org[k]);
+      const C exit = exit_plane - C(b.exit_org[k]);
+      entry_t[k] = min(entry * ilo, entry * ihi), exit_t[k] = max(exit * ilo, exit * ihi);
+      reach = reach + box_reach(b, k, entry_plane, exit_plane);
+    }
+    C tnear(b.tmin), tfar(tlimit);
+    for (int k = 0; k < 3; ++k) {
+      const C widen = reach * C(b.scale[k]);
+      tnear = max(tnear, entry_t[k] - widen);
+      tfar = min(tfar, exit_t[k] + widen);
     }
     store(tnear, near + c);
     bits |= mask_bits(tnear <= tfar) << c;
@@ -122,7 +146,7 @@ inline uint32_t beam_children(const Beam& b, const detail::BvhNode& node, float 
 /// moved out by 2^-22 of its own magnitude, over one float step beyond the
 /// rounded c ± r, so it holds the exact sphere as the build's boxes do
 /// (under flush-to-zero a bound within 2^-126 of zero can fall short by
-/// that much, which the beam's widening, at least 2^-16 of the scene's
+/// that much, which the beam's widening, at least 2^-16 of the box's
 /// reach, covers); the widening then covers each method's reach past the
 /// surface. The scalar path (a one-ray beam) tests every sphere itself.
 template <class Lane>
@@ -141,7 +165,7 @@ RAYPACK_HOT_INLINE uint32_t beam_spheres(const Beam& b, const float* cx, const f
       const C grow(0x1p-22f);
       const C radius = load<C>(radius_row + at);
       const float* centre[3] = {cx + at, cy + at, cz + at};
-      C tnear(b.tmin), tfar(tlimit);
+      C entry_t[3], exit_t[3], reach(0.f);
       for (int k = 0; k < 3; ++k) {
         const C mid = load<C>(centre[k]);
         const C lo = mid - radius, hi = mid + radius;
@@ -150,8 +174,14 @@ RAYPACK_HOT_INLINE uint32_t beam_spheres(const Beam& b, const float* cx, const f
         const C entry = (up ? wlo : whi) - C(b.entry_org[k]);
         const C exit = (up ? whi : wlo) - C(b.exit_org[k]);
         const C ilo(b.ilo[k]), ihi(b.ihi[k]);
-        tnear = max(tnear, min(entry * ilo, entry * ihi) - C(b.widen[k]));
-        tfar = min(tfar, max(exit * ilo, exit * ihi) + C(b.widen[k]));
+        entry_t[k] = min(entry * ilo, entry * ihi), exit_t[k] = max(exit * ilo, exit * ihi);
+        reach = reach + max(whi - C(b.olo[k]), C(b.ohi[k]) - wlo);
+      }
+      C tnear(b.tmin), tfar(tlimit);
+      for (int k = 0; k < 3; ++k) {
+        const C widen = reach * C(b.scale[k]);
+        tnear = max(tnear, entry_t[k] - widen);
+        tfar = min(tfar, exit_t[k] + widen);
       }
       return mask_bits(tnear <= tfar);
     };

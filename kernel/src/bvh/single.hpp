@@ -17,7 +17,7 @@ namespace raypack::RAYPACK_ISA {
 /// One ray with what its box tests need.
 struct SingleRay {
   RayPacket<float> ray;
-  float inv[3], widen[3];
+  float inv[3], scale[3];  ///< scale: the box widening per unit of reach (box_frame)
   bool negative[3];
 };
 
@@ -25,7 +25,7 @@ struct SingleRay {
 template <class C>
 struct WideRay {
   RayPacket<C> ray;
-  C org[3], inv[3], widen[3];
+  C org[3], inv[3], scale[3];
   std::size_t entry[3], exit[3];  ///< float offsets of the plane rows in a BvhNode
 
   explicit WideRay(const SingleRay& s)
@@ -35,7 +35,7 @@ struct WideRay {
             C(s.ray.tmax)} {
     const float o[3] = {s.ray.org.x, s.ray.org.y, s.ray.org.z};
     for (int k = 0; k < 3; ++k) {
-      org[k] = C(o[k]), inv[k] = C(s.inv[k]), widen[k] = C(s.widen[k]);
+      org[k] = C(o[k]), inv[k] = C(s.inv[k]), scale[k] = C(s.scale[k]);
       // Rows of BvhNode: lo_x, hi_x, lo_y, hi_y, lo_z, hi_z, kBvhWidth floats each.
       const std::size_t lo = std::size_t(2 * k) * detail::kBvhWidth, hi = lo + detail::kBvhWidth;
       entry[k] = s.negative[k] ? hi : lo;
@@ -51,16 +51,26 @@ template <class C>
 inline uint32_t single_children(const WideRay<C>& w, const detail::BvhNode& node, float tlimit,
                                 float near[detail::kBvhWidth]) {
   constexpr std::size_t CW = kWidth<C>;
+  using xsimd::abs;
   using xsimd::max;
   using xsimd::min;
   const float* rows = node.lo_x;
   uint32_t bits = 0;
   for (std::size_t c = 0; c < detail::kBvhWidth; c += CW) {
     if (c >= node.count) break;
+    // Each box widened by the margin times its own reach from the origin
+    // (interval.hpp): the entry plane is the near one along the ray.
+    C entry[3], exit[3], reach(0.f);
+    for (int k = 0; k < 3; ++k) {
+      entry[k] = load<C>(rows + w.entry[k] + c) - w.org[k];
+      exit[k] = load<C>(rows + w.exit[k] + c) - w.org[k];
+      reach = reach + max(abs(entry[k]), abs(exit[k]));
+    }
     C tnear = w.ray.tmin, tfar(tlimit);
     for (int k = 0; k < 3; ++k) {
-      tnear = max(tnear, (load<C>(rows + w.entry[k] + c) - w.org[k]) * w.inv[k] - w.widen[k]);
-      tfar = min(tfar, (load<C>(rows + w.exit[k] + c) - w.org[k]) * w.inv[k] + w.widen[k]);
+      const C widen = reach * w.scale[k];
+      tnear = max(tnear, entry[k] * w.inv[k] - widen);
+      tfar = min(tfar, exit[k] * w.inv[k] + widen);
     }
     store(tnear, near + c);
     bits |= mask_bits(tnear <= tfar) << c;

@@ -37,18 +37,15 @@ struct TileScene {
 
 /// Fills `out` with the spheres of `bvh` the tile's rays (pyramid `p` from
 /// the camera origin) can reach; false when there are more than kMax. The
-/// slack of tile_planes is taken relative to the L1 reach of the root box
-/// from the origin, which bounds |c - o|_1 + r for every sphere of the tree;
-/// the huge spheres get their own.
+/// slack of tile_planes is taken relative to each box's L1 reach from the
+/// origin, which bounds |c - o|_1 + r for every sphere inside, and to each
+/// sphere's own |c - o|_1 + r (as tile_spheres does).
 template <class Method, class Lane>
 inline bool bvh_tile_scene(const detail::Bvh& bvh, const detail::CameraFrame& cam, const TilePlanes& p,
                            TileScene& out) {
   using C = ChildLane<Lane>;
   constexpr uint32_t CW = uint32_t(kWidth<C>);
   const float* o = cam.origin;
-  float reach = 0.f;
-  for (int k = 0; k < 3; ++k) reach += std::max(std::fabs(bvh.root_lo[k] - o[k]), std::fabs(bvh.root_hi[k] - o[k]));
-  const float slack = p.slack * reach;
   // Rows picking, per plane and axis, the box corner farthest along the normal.
   uint32_t far_row[4][3];
   for (int j = 0; j < 4; ++j) {
@@ -67,10 +64,12 @@ inline bool bvh_tile_scene(const detail::Bvh& bvh, const detail::CameraFrame& ca
       const uint32_t first = detail::BvhRef::first(ref), n = detail::BvhRef::count(ref);
       for (uint32_t c = 0; c < n; c += CW) {
         const uint32_t at = first + c;
+        using xsimd::abs;
         const C fx = C(o[0]) - load<C>(bvh.spheres.cx.data() + at);
         const C fy = C(o[1]) - load<C>(bvh.spheres.cy.data() + at);
         const C fz = C(o[2]) - load<C>(bvh.spheres.cz.data() + at);
-        const C keep_within = load<C>(bvh.spheres.radius.data() + at) + C(slack);
+        const C r = load<C>(bvh.spheres.radius.data() + at);
+        const C keep_within = r + C(p.slack) * (((abs(fx) + abs(fy)) + abs(fz)) + r);
         MaskOf<C> keep = (C(p.nx[0]) * fx + C(p.ny[0]) * fy + C(p.nz[0]) * fz) <= keep_within;
         for (int j = 1; j < 4; ++j)
           keep = keep && ((C(p.nx[j]) * fx + C(p.ny[j]) * fy + C(p.nz[j]) * fz) <= keep_within);
@@ -86,13 +85,23 @@ inline bool bvh_tile_scene(const detail::Bvh& bvh, const detail::CameraFrame& ca
     const detail::BvhNode& node = bvh.nodes[ref];
     const float* rows = node.lo_x;
     for (uint32_t c = 0; c < node.count; c += CW) {
+      using xsimd::max;
+      // The box's L1 reach from the origin, which bounds |c - o|_1 + r for
+      // every sphere inside: the slack scales with it.
+      C reach(0.f);
+      for (int k = 0; k < 3; ++k) {
+        const C lo = load<C>(rows + uint32_t(2 * k) * detail::kBvhWidth + c);
+        const C hi = load<C>(rows + uint32_t(2 * k + 1) * detail::kBvhWidth + c);
+        reach = reach + max(hi - C(o[k]), C(o[k]) - lo);
+      }
+      const C slack = C(p.slack) * reach;
       MaskOf<C> keep = C(0.f) == C(0.f);
       for (int j = 0; j < 4; ++j) {
         // n·(corner - o) >= -slack at the corner farthest along n.
         const C dx = load<C>(rows + far_row[j][0] * detail::kBvhWidth + c) - C(o[0]);
         const C dy = load<C>(rows + far_row[j][1] * detail::kBvhWidth + c) - C(o[1]);
         const C dz = load<C>(rows + far_row[j][2] * detail::kBvhWidth + c) - C(o[2]);
-        keep = keep && ((C(p.nx[j]) * dx + C(p.ny[j]) * dy + C(p.nz[j]) * dz) >= C(-slack));
+        keep = keep && ((C(p.nx[j]) * dx + C(p.ny[j]) * dy + C(p.nz[j]) * dz) >= negate(slack));
       }
       uint32_t bits = mask_bits(keep);
       if (node.count - c < CW) bits &= (1u << (node.count - c)) - 1u;

@@ -14,6 +14,8 @@ namespace {
 
 /// A disc whose square covers more cells than this goes to the big list.
 constexpr uint64_t kMaxCellsPerSphere = 64;
+/// A grid with a cell listing more spheres than this is not kept.
+constexpr uint32_t kMaxCellList = 256;
 /// About this many cells per sphere, and at most this many cells per axis.
 constexpr double kCellsPerSphere = 2.0;
 constexpr double kMaxCellsPerAxis = 8192.0;
@@ -121,6 +123,13 @@ ShadowGrid build_one(const BvhLeafSpheres& leaves, std::size_t tree_count, const
     for (uint32_t v = s.v0; v <= s.v1; ++v)
       for (uint32_t u = s.u0; u <= s.u1; ++u) g.ids[fill[std::size_t(v) * g.nu + u]++] = int32_t(i);
   }
+  // The margin is the method's error over the whole box: where spheres far
+  // smaller than the box crowd near each other (radii over many orders of
+  // magnitude), their widened discs pile up in a few cells, which every ray
+  // there would walk. Such a light gets no grid; the BVH, whose margins are
+  // per box, serves its rays.
+  for (std::size_t c = 0; c < cells; ++c)
+    if (g.cell_start[c + 1] - g.cell_start[c] > kMaxCellList) return ShadowGrid{};
   return g;
 }
 

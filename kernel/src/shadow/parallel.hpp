@@ -17,41 +17,24 @@
 
 namespace raypack::RAYPACK_ISA {
 
-/// The bits of the huge spheres among spheres [first, first + count) (bit j:
-/// sphere first + j), from the view's ascending list, whose next entry to
-/// look at is huge[*next]. The box_lo/box_hi a beam's widening is bounded by
-/// leaves them out, so the beam cannot cull them: they are always tested.
-inline uint32_t huge_run_bits(const detail::SceneView& s, uint32_t first, uint32_t count, std::size_t* next) {
-  uint32_t bits = 0;
-  for (; *next < s.huge_count && s.huge[*next] < first + count; ++*next) bits |= 1u << (s.huge[*next] - first);
-  return bits;
-}
-
 /// The beam of rays along `dir` from anywhere in the box [olo, ohi], from
 /// t = tmin on. The widening is the BVH's (box_frame in bvh/traverse.hpp):
-/// the method's margin times a bound on the distance from any origin in the
-/// box to any point of the spheres' box (without the huge spheres, which
-/// the callers keep), as t along each axis.
+/// each sphere's box is widened by the method's margin times its own reach
+/// from the origin box (beam_spheres), as t along each axis.
 template <class Method>
-inline Beam parallel_beam_of_box(const detail::SceneView& s, const float (&olo)[3], const float (&ohi)[3],
-                                 const float (&dir)[3], float tmin) {
+inline Beam parallel_beam_of_box(const float (&olo)[3], const float (&ohi)[3], const float (&dir)[3], float tmin) {
   Beam b;
-  float distance = 0.f;
   b.coherent = true;
   for (int k = 0; k < 3; ++k) {
     b.olo[k] = olo[k], b.ohi[k] = ohi[k];
     // box_frame's reciprocal: a zero component becomes ±1e12.
     const float mag = std::max(std::fabs(dir[k]), 1e-12f);
     b.ilo[k] = b.ihi[k] = dir[k] < 0.f ? -(1.f / mag) : 1.f / mag;
-    distance += std::max({std::fabs(s.box_lo[k] - b.olo[k]), std::fabs(s.box_hi[k] - b.olo[k]),
-                          std::fabs(s.box_lo[k] - b.ohi[k]), std::fabs(s.box_hi[k] - b.ohi[k])});
+    b.scale[k] = BvhMargin<Method>::kRelative * (1.f + 0x1p-10f) * std::fabs(b.ilo[k]);
     const bool up = b.ilo[k] > 0.f;
     b.entry_row[k] = uint32_t(2 * k) + (up ? 0u : 1u), b.exit_row[k] = uint32_t(2 * k) + (up ? 1u : 0u);
     b.entry_org[k] = up ? b.ohi[k] : b.olo[k], b.exit_org[k] = up ? b.olo[k] : b.ohi[k];
   }
-  // Rounded up a little: the sum and product round, the bound must not shrink.
-  const float delta = distance * BvhMargin<Method>::kRelative * 1.001f;
-  for (int k = 0; k < 3; ++k) b.widen[k] = delta * std::fabs(b.ilo[k]);
   b.tmin = tmin;
   return b;
 }
@@ -67,7 +50,7 @@ inline Beam parallel_beam(const detail::SceneView& s, const RayPacket<Lane>& r, 
     olo[k] = reduce_min(select(live, *o[k], inf));
     ohi[k] = reduce_max(select(live, *o[k], -inf));
   }
-  return parallel_beam_of_box<Method>(s, olo, ohi, dir, reduce_min(select(live, r.tmin, inf)));
+  return parallel_beam_of_box<Method>(olo, ohi, dir, reduce_min(select(live, r.tmin, inf)));
 }
 
 /// Scenes with fewer spheres keep occluded_any.
@@ -93,12 +76,10 @@ inline MaskOf<Lane> occluded_parallel(const detail::SceneView& s, const RayPacke
     const Beam beam = parallel_beam<Method>(s, r, dir, live);
     const float tlimit = reduce_max(select(live, r.tmax, Lane(-std::numeric_limits<float>::infinity())));
     constexpr uint32_t kRun = uint32_t(detail::kBvhMaxLeaf);
-    std::size_t next_huge = 0;
     for (uint32_t first = 0; first < s.sphere_count; first += kRun) {
       const uint32_t count = uint32_t(std::min<std::size_t>(kRun, s.sphere_count - first));
-      for (uint32_t bits = beam_spheres<Lane>(beam, s.cx, s.cy, s.cz, s.radius, first, count, tlimit) |
-                           huge_run_bits(s, first, count, &next_huge);
-           bits != 0; bits &= bits - 1) {
+      for (uint32_t bits = beam_spheres<Lane>(beam, s.cx, s.cy, s.cz, s.radius, first, count, tlimit); bits != 0;
+           bits &= bits - 1) {
         const uint32_t i = first + uint32_t(__builtin_ctz(bits));
         if (int32_t(i) == skip) continue;
         Lane t = r.tmax;

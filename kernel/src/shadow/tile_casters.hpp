@@ -60,15 +60,22 @@ struct OriginBox {
 /// by 2^-22 of its magnitude, without a fused operation) and the same slab
 /// products; a NaN keeps the sphere.
 inline bool beam_reaches_sphere(const Beam& b, const float (&centre)[3], float radius, float tlimit) {
-  float tnear = b.tmin, tfar = tlimit;
+  float entry_t[3], exit_t[3], reach = 0.f;
   for (int k = 0; k < 3; ++k) {
     const float lo = centre[k] - radius, hi = centre[k] + radius;
     const float wlo = lo - std::fabs(lo) * 0x1p-22f, whi = hi + std::fabs(hi) * 0x1p-22f;
     const bool up = (b.entry_row[k] & 1u) == 0u;
     const float entry = (up ? wlo : whi) - b.entry_org[k];
     const float exit = (up ? whi : wlo) - b.exit_org[k];
-    tnear = std::max(tnear, std::min(entry * b.ilo[k], entry * b.ihi[k]) - b.widen[k]);
-    tfar = std::min(tfar, std::max(exit * b.ilo[k], exit * b.ihi[k]) + b.widen[k]);
+    entry_t[k] = std::min(entry * b.ilo[k], entry * b.ihi[k]);
+    exit_t[k] = std::max(exit * b.ilo[k], exit * b.ihi[k]);
+    reach += std::max(whi - b.olo[k], b.ohi[k] - wlo);
+  }
+  float tnear = b.tmin, tfar = tlimit;
+  for (int k = 0; k < 3; ++k) {
+    const float widen = reach * b.scale[k];
+    tnear = std::max(tnear, entry_t[k] - widen);
+    tfar = std::min(tfar, exit_t[k] + widen);
   }
   return !(tnear > tfar);
 }
@@ -94,13 +101,11 @@ inline bool tile_casters(const detail::SceneView& s, const OriginBox<Lane>* boxe
             std::fabs(s.box_hi[k]) < 1e18f))
         return false;
     const float dir[3] = {s.light_x[l], s.light_y[l], s.light_z[l]};
-    const Beam beam = parallel_beam_of_box<Method>(s, olo, ohi, dir, 0.f);
-    // The huge spheres are kept whatever the beam says (parallel.hpp).
-    std::size_t next_huge = 0;
+    const Beam beam = parallel_beam_of_box<Method>(olo, ohi, dir, 0.f);
     if constexpr (kWidth<Lane> == 1) {
       for (uint32_t i = 0; i < s.sphere_count; ++i) {
         const float centre[3] = {s.cx[i], s.cy[i], s.cz[i]};
-        if (huge_run_bits(s, i, 1, &next_huge) == 0 && !beam_reaches_sphere(beam, centre, s.radius[i], inf)) continue;
+        if (!beam_reaches_sphere(beam, centre, s.radius[i], inf)) continue;
         if (n == TileCasters::kMax) return false;
         out.index[n++] = i;
       }
@@ -108,9 +113,8 @@ inline bool tile_casters(const detail::SceneView& s, const OriginBox<Lane>* boxe
       constexpr uint32_t kRun = uint32_t(detail::kBvhMaxLeaf);
       for (uint32_t first = 0; first < s.sphere_count; first += kRun) {
         const uint32_t count = uint32_t(std::min<std::size_t>(kRun, s.sphere_count - first));
-        for (uint32_t bits = beam_spheres<Lane>(beam, s.cx, s.cy, s.cz, s.radius, first, count, inf) |
-                             huge_run_bits(s, first, count, &next_huge);
-             bits != 0; bits &= bits - 1) {
+        for (uint32_t bits = beam_spheres<Lane>(beam, s.cx, s.cy, s.cz, s.radius, first, count, inf); bits != 0;
+             bits &= bits - 1) {
           if (n == TileCasters::kMax) return false;
           out.index[n++] = first + uint32_t(__builtin_ctz(bits));
         }
