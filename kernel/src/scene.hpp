@@ -54,8 +54,8 @@ struct SceneView {
   float background[3];
   const Bvh* bvh;  ///< null: brute force
   /// The box of every sphere but the huge ones (the BVH's root box, built
-  /// for every non-empty scene), or null: brute-force kernels bound
-  /// distances with it, and keep the huge spheres, which it does not hold.
+  /// for every non-empty scene), or null: brute-force kernels cull with
+  /// beams only when it is there.
   const float *box_lo, *box_hi;
   const ShadowGrid* shadow_grids;  ///< one per light, or null: with the BVH only
   std::size_t shadow_grid_count;

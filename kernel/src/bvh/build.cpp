@@ -486,6 +486,14 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
   Builder builder(prims, *bvh, spheres, scratch.data(), threads);
   const Range all = builder.whole();
   for (int k = 0; k < 3; ++k) bvh->root_lo[k] = all.box.lo[k], bvh->root_hi[k] = all.box.hi[k];
+  {
+    // The radius an eighth of the tree's spheres are below (huge.hpp's rank rule).
+    BigVector<float> radii(tree_count);
+    for (std::size_t j = 0; j < tree_count; ++j) radii[j] = radius[prims[j].id];
+    const std::size_t rank = (tree_count - 1) / 8;
+    std::nth_element(radii.begin(), radii.begin() + std::ptrdiff_t(rank), radii.end());
+    bvh->local_margin_above = 0.5f * radii[rank];
+  }
   builder.build_root(all);
   scratch = BigVector<Prim>{};
   // The leaf rows: each sphere's floats by its scene index, the huge spheres

@@ -76,6 +76,10 @@ struct Bvh {
   std::size_t tree_count = 0, huge_count = 0;
   /// The box of the tree's spheres (without the huge ones).
   float root_lo[3] = {0.f, 0.f, 0.f}, root_hi[3] = {0.f, 0.f, 0.f};
+  /// Half the radius below which an eighth of the tree's spheres lie: a
+  /// packet whose margin over the root box exceeds it widens each box by
+  /// its own reach instead (traverse.hpp box_frame).
+  float local_margin_above = 0.f;
   std::size_t depth = 0;  ///< node levels, root = 1
 
   std::size_t bytes() const { return nodes.capacity() * sizeof(BvhNode) + spheres.bytes(); }

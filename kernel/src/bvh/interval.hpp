@@ -43,13 +43,16 @@ inline uint32_t mask_bits(const xsimd::batch_bool<float, A>& m) {
 }
 
 /// The packet as a beam: origin and reciprocal-direction intervals over its
-/// live lanes, the widening per axis per unit of reach, and its t range. A
-/// box is widened by the method's margin times its own reach, the greatest
-/// L1 distance from an origin of the beam to a point of the box (which
-/// bounds |c - o| for every sphere inside): boxes near the origin get a
-/// margin as small as they are, however far the scene extends.
+/// live lanes, the widening per axis, and its t range. The widening is the
+/// method's margin times a bound on the distance from the origins to the
+/// spheres: the root box's reach (`scale` is then the widening as t), or,
+/// when `local`, each box's own reach, the greatest L1 distance from an
+/// origin of the beam to a point of the box (`scale` is then t per unit of
+/// reach): boxes near the origin get a margin as small as they are, however
+/// far the scene extends.
 struct Beam {
   float olo[3], ohi[3], ilo[3], ihi[3], scale[3];
+  bool local;
   float tmin;
   bool coherent;  ///< every axis has one direction sign (else interval products lose all culling)
   // When coherent, per axis: the node row (BvhNode's lo_x, hi_x, lo_y, ...)
@@ -59,10 +62,11 @@ struct Beam {
 };
 
 template <class Lane>
-inline Beam make_beam(const Vec3<Lane>& org, const Vec3<Lane>& inv, const Vec3<Lane>& scale,
+inline Beam make_beam(const Vec3<Lane>& org, const Vec3<Lane>& inv, const Vec3<Lane>& scale, bool local,
                       const Lane& tmin, const MaskOf<Lane>& live) {
   const Lane inf(std::numeric_limits<float>::infinity());
   Beam b;
+  b.local = local;
   const Lane* o[3] = {&org.x, &org.y, &org.z};
   const Lane* v[3] = {&inv.x, &inv.y, &inv.z};
   const Lane* w[3] = {&scale.x, &scale.y, &scale.z};
@@ -115,7 +119,7 @@ inline uint32_t beam_children(const Beam& b, const detail::BvhNode& node, float 
   const float* rows = node.lo_x;
   uint32_t bits = 0;
   for (std::size_t c = 0; c < node.count; c += CW) {
-    C entry_t[3], exit_t[3], reach(0.f);
+    C entry_t[3], exit_t[3], reach(b.local ? 0.f : 1.f);
     for (int k = 0; k < 3; ++k) {
       const C ilo(b.ilo[k]), ihi(b.ihi[k]);
       const C entry_plane = load<C>(rows + b.entry_row[k] * detail::kBvhWidth + c);
@@ -123,7 +127,7 @@ inline uint32_t beam_children(const Beam& b, const detail::BvhNode& node, float 
       const C entry = entry_plane - C(b.entry_org[k]);
       const C exit = exit_plane - C(b.exit_org[k]);
       entry_t[k] = min(entry * ilo, entry * ihi), exit_t[k] = max(exit * ilo, exit * ihi);
-      reach = reach + box_reach(b, k, entry_plane, exit_plane);
+      if (b.local) reach = reach + box_reach(b, k, entry_plane, exit_plane);
     }
     C tnear(b.tmin), tfar(tlimit);
     for (int k = 0; k < 3; ++k) {
@@ -165,7 +169,7 @@ RAYPACK_HOT_INLINE uint32_t beam_spheres(const Beam& b, const float* cx, const f
       const C grow(0x1p-22f);
       const C radius = load<C>(radius_row + at);
       const float* centre[3] = {cx + at, cy + at, cz + at};
-      C entry_t[3], exit_t[3], reach(0.f);
+      C entry_t[3], exit_t[3], reach(b.local ? 0.f : 1.f);
       for (int k = 0; k < 3; ++k) {
         const C mid = load<C>(centre[k]);
         const C lo = mid - radius, hi = mid + radius;
@@ -175,7 +179,7 @@ RAYPACK_HOT_INLINE uint32_t beam_spheres(const Beam& b, const float* cx, const f
         const C exit = (up ? whi : wlo) - C(b.exit_org[k]);
         const C ilo(b.ilo[k]), ihi(b.ihi[k]);
         entry_t[k] = min(entry * ilo, entry * ihi), exit_t[k] = max(exit * ilo, exit * ihi);
-        reach = reach + max(whi - C(b.olo[k]), C(b.ohi[k]) - wlo);
+        if (b.local) reach = reach + max(whi - C(b.olo[k]), C(b.ohi[k]) - wlo);
       }
       C tnear(b.tmin), tfar(tlimit);
       for (int k = 0; k < 3; ++k) {

@@ -17,8 +17,9 @@ namespace raypack::RAYPACK_ISA {
 /// One ray with what its box tests need.
 struct SingleRay {
   RayPacket<float> ray;
-  float inv[3], scale[3];  ///< scale: the box widening per unit of reach (box_frame)
+  float inv[3], scale[3];  ///< the box widening as t, per unit of reach when `local` (box_frame)
   bool negative[3];
+  bool local;
 };
 
 /// The ray in every lane of C, and the node rows of its entry and exit planes.
@@ -27,12 +28,14 @@ struct WideRay {
   RayPacket<C> ray;
   C org[3], inv[3], scale[3];
   std::size_t entry[3], exit[3];  ///< float offsets of the plane rows in a BvhNode
+  bool local;
 
   explicit WideRay(const SingleRay& s)
       : ray{{C(s.ray.org.x), C(s.ray.org.y), C(s.ray.org.z)},
             {C(s.ray.dir.x), C(s.ray.dir.y), C(s.ray.dir.z)},
             C(s.ray.tmin),
-            C(s.ray.tmax)} {
+            C(s.ray.tmax)},
+        local(s.local) {
     const float o[3] = {s.ray.org.x, s.ray.org.y, s.ray.org.z};
     for (int k = 0; k < 3; ++k) {
       org[k] = C(o[k]), inv[k] = C(s.inv[k]), scale[k] = C(s.scale[k]);
@@ -58,14 +61,15 @@ inline uint32_t single_children(const WideRay<C>& w, const detail::BvhNode& node
   uint32_t bits = 0;
   for (std::size_t c = 0; c < detail::kBvhWidth; c += CW) {
     if (c >= node.count) break;
-    // Each box widened by the margin times its own reach from the origin
-    // (interval.hpp): the entry plane is the near one along the ray.
-    C entry[3], exit[3], reach(0.f);
+    // Each box widened by the root's margin, or (local) by the margin times
+    // its own reach from the origin (interval.hpp).
+    C entry[3], exit[3], reach(1.f);
     for (int k = 0; k < 3; ++k) {
       entry[k] = load<C>(rows + w.entry[k] + c) - w.org[k];
       exit[k] = load<C>(rows + w.exit[k] + c) - w.org[k];
-      reach = reach + max(abs(entry[k]), abs(exit[k]));
     }
+    if (w.local) reach = (max(abs(entry[0]), abs(exit[0])) + max(abs(entry[1]), abs(exit[1]))) +
+                         max(abs(entry[2]), abs(exit[2]));
     C tnear = w.ray.tmin, tfar(tlimit);
     for (int k = 0; k < 3; ++k) {
       const C widen = reach * w.scale[k];

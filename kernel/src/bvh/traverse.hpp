@@ -24,29 +24,50 @@
 
 namespace raypack::RAYPACK_ISA {
 
-/// Per-packet values every box test needs.
+/// Per-packet values every box test needs. Boxes are widened by the
+/// method's margin times a bound on the distance from the origin to the
+/// spheres inside: the reach of the root box from the origin (`widen`, as t
+/// per axis), or, when that is large against the scene's small spheres
+/// (`local`), each box's own reach (`scale`: t per axis per unit of reach;
+/// interval.hpp).
 template <class Lane>
 struct BoxFrame {
-  Vec3<Lane> org, inv, scale;
+  Vec3<Lane> org, inv, scale, widen;
+  bool local;
 };
 
 /// Reciprocal directions (a zero component becomes ±1e12, whose error over
-/// any t that matters is far inside the margin) and the box widening per
-/// unit of reach, as t per axis: every box is widened by the method's margin
-/// times its own reach (the L1 distance from the origin to its far corner,
-/// which bounds the distance to any sphere inside; interval.hpp), raised by
-/// 2^-10 for the rounding of the reach.
+/// any t that matters is far inside the margin) and the widenings. The
+/// root's reach is the L1 distance to its far corner; a box's own reach is
+/// rounded, which the scale's 2^-10 covers. A packet takes per-box margins
+/// when the root's margin would exceed half the radius below which an eighth
+/// of the tree's spheres lie (Bvh::local_margin_above): a long line, radii
+/// over many orders of magnitude, or the wide margins of naive and geometric.
 template <class Method, class Lane>
-inline BoxFrame<Lane> box_frame(const RayPacket<Lane>& r) {
+inline BoxFrame<Lane> box_frame(const detail::Bvh& bvh, const RayPacket<Lane>& r) {
   using xsimd::abs;
+  using xsimd::max;
   const Lane tiny(1e-12f), zero(0.f);
   auto safe_inv = [&](const Lane& d) {
     const Lane mag = select(abs(d) < tiny, tiny, abs(d));
     return select(d < zero, negate(Lane(1.f) / mag), Lane(1.f) / mag);
   };
   const Vec3<Lane> inv = {safe_inv(r.dir.x), safe_inv(r.dir.y), safe_inv(r.dir.z)};
+  auto reach = [&](int k, const Lane& o) {
+    return max(abs(Lane(bvh.root_lo[k]) - o), abs(Lane(bvh.root_hi[k]) - o));
+  };
+  const Lane distance = reach(0, r.org.x) + reach(1, r.org.y) + reach(2, r.org.z);
+  const Lane delta = distance * Lane(BvhMargin<Method>::kRelative);
   const Lane rel(BvhMargin<Method>::kRelative * (1.f + 0x1p-10f));
-  return {r.org, inv, {rel * abs(inv.x), rel * abs(inv.y), rel * abs(inv.z)}};
+  return {r.org, inv, {rel * abs(inv.x), rel * abs(inv.y), rel * abs(inv.z)},
+          {delta * abs(inv.x), delta * abs(inv.y), delta * abs(inv.z)},
+          any(active(r) && (delta > Lane(bvh.local_margin_above)))};
+}
+
+/// The widening a beam or a single ray carries: per unit of reach when local.
+template <class Lane>
+inline const Vec3<Lane>& carried_widening(const BoxFrame<Lane>& f) {
+  return f.local ? f.scale : f.widen;
 }
 
 /// Lanes whose ray enters child c of `node` (widened) within [tmin, tlimit].
@@ -59,13 +80,17 @@ inline bool lanes_enter(const BoxFrame<Lane>& f, const detail::BvhNode& node, st
   using xsimd::min;
   const Lane lx(node.lo_x[c]), hx(node.hi_x[c]), ly(node.lo_y[c]), hy(node.hi_y[c]);
   const Lane lz(node.lo_z[c]), hz(node.hi_z[c]);
-  const Lane reach = (max(hx - f.org.x, f.org.x - lx) + max(hy - f.org.y, f.org.y - ly)) + max(hz - f.org.z, f.org.z - lz);
+  Vec3<Lane> w = f.widen;
+  if (f.local) {
+    const Lane reach =
+        (max(hx - f.org.x, f.org.x - lx) + max(hy - f.org.y, f.org.y - ly)) + max(hz - f.org.z, f.org.z - lz);
+    w = {reach * f.scale.x, reach * f.scale.y, reach * f.scale.z};
+  }
   const Lane x0 = (lx - f.org.x) * f.inv.x, x1 = (hx - f.org.x) * f.inv.x;
   const Lane y0 = (ly - f.org.y) * f.inv.y, y1 = (hy - f.org.y) * f.inv.y;
   const Lane z0 = (lz - f.org.z) * f.inv.z, z1 = (hz - f.org.z) * f.inv.z;
-  const Lane wx = reach * f.scale.x, wy = reach * f.scale.y, wz = reach * f.scale.z;
-  const Lane nx = min(x0, x1) - wx, ny = min(y0, y1) - wy, nz = min(z0, z1) - wz;
-  const Lane fx = max(x0, x1) + wx, fy = max(y0, y1) + wy, fz = max(z0, z1) + wz;
+  const Lane nx = min(x0, x1) - w.x, ny = min(y0, y1) - w.y, nz = min(z0, z1) - w.z;
+  const Lane fx = max(x0, x1) + w.x, fy = max(y0, y1) + w.y, fz = max(z0, z1) + w.z;
   return any(max(max(nx, ny), max(nz, tmin)) <= min(min(fx, fy), min(fz, tlimit)));
 }
 
@@ -96,17 +121,18 @@ template <class Lane, class Fn>
 inline void for_each_single(const BoxFrame<Lane>& f, const RayPacket<Lane>& r, const MaskOf<Lane>& live, Fn&& fn) {
   constexpr std::size_t W = kWidth<Lane>;
   alignas(64) float v[13][W];
+  const Vec3<Lane>& widening = carried_widening(f);
   const Lane* src[13] = {&r.org.x, &r.org.y, &r.org.z, &r.dir.x, &r.dir.y, &r.dir.z, &r.tmin, &r.tmax,
-                         &f.inv.x, &f.inv.y, &f.inv.z, &f.scale.x, &f.scale.y};
+                         &f.inv.x, &f.inv.y, &f.inv.z, &widening.x, &widening.y};
   for (int k = 0; k < 13; ++k) store(*src[k], v[k]);
   alignas(64) float wz[W], on[W];
-  store(f.scale.z, wz);
+  store(widening.z, wz);
   store(select(live, Lane(1.f), Lane(0.f)), on);
   for (std::size_t l = 0; l < W; ++l) {
     if (on[l] == 0.f) continue;
     SingleRay s{{{v[0][l], v[1][l], v[2][l]}, {v[3][l], v[4][l], v[5][l]}, v[6][l], v[7][l]},
                 {v[8][l], v[9][l], v[10][l]}, {v[11][l], v[12][l], wz[l]},
-                {v[8][l] < 0.f, v[9][l] < 0.f, v[10][l] < 0.f}};
+                {v[8][l] < 0.f, v[9][l] < 0.f, v[10][l] < 0.f}, f.local};
     fn(l, s);
   }
 }
@@ -154,8 +180,8 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
   const MaskOf<Lane> live = active(r);
   if (!any(live)) return;
   if (bvh.huge_count != 0) huge_nearest<Method>(bvh, r, hit);
-  const BoxFrame<Lane> frame = box_frame<Method>(r);
-  const Beam beam = make_beam(frame.org, frame.inv, frame.scale, r.tmin, live);
+  const BoxFrame<Lane> frame = box_frame<Method>(bvh, r);
+  const Beam beam = make_beam(frame.org, frame.inv, carried_widening(frame), frame.local, r.tmin, live);
   if (!beam_pays<Lane>(bvh, beam)) {
     constexpr std::size_t W = kWidth<Lane>;
     alignas(64) float t[W], id[W];
@@ -221,8 +247,8 @@ inline MaskOf<Lane> bvh_occluded_tree(const detail::Bvh& bvh, const RayPacket<La
   const MaskOf<Lane> inactive = lanes_not(active(r));
   MaskOf<Lane> blocked = no_lanes<Lane>();
   if (bvh.nodes.empty() || all(inactive)) return blocked;
-  const BoxFrame<Lane> frame = box_frame<Method>(r);
-  const Beam beam = make_beam(frame.org, frame.inv, frame.scale, r.tmin, lanes_not(inactive));
+  const BoxFrame<Lane> frame = box_frame<Method>(bvh, r);
+  const Beam beam = make_beam(frame.org, frame.inv, carried_widening(frame), frame.local, r.tmin, lanes_not(inactive));
   if (!beam_pays<Lane>(bvh, beam)) {
     constexpr std::size_t W = kWidth<Lane>;
     alignas(64) float flags[W] = {};

@@ -25,6 +25,7 @@ template <class Method>
 inline Beam parallel_beam_of_box(const float (&olo)[3], const float (&ohi)[3], const float (&dir)[3], float tmin) {
   Beam b;
   b.coherent = true;
+  b.local = true;
   for (int k = 0; k < 3; ++k) {
     b.olo[k] = olo[k], b.ohi[k] = ohi[k];
     // box_frame's reciprocal: a zero component becomes ±1e12.
@@ -41,8 +42,7 @@ inline Beam parallel_beam_of_box(const float (&olo)[3], const float (&ohi)[3], c
 
 /// The beam of packet `r`, every ray along `dir`, over its live lanes.
 template <class Method, class Lane>
-inline Beam parallel_beam(const detail::SceneView& s, const RayPacket<Lane>& r, const float (&dir)[3],
-                          const MaskOf<Lane>& live) {
+inline Beam parallel_beam(const RayPacket<Lane>& r, const float (&dir)[3], const MaskOf<Lane>& live) {
   const Lane inf(std::numeric_limits<float>::infinity());
   const Lane* o[3] = {&r.org.x, &r.org.y, &r.org.z};
   float olo[3], ohi[3];
@@ -73,7 +73,7 @@ inline MaskOf<Lane> occluded_parallel(const detail::SceneView& s, const RayPacke
     const MaskOf<Lane> inactive = lanes_not(live);
     MaskOf<Lane> blocked = no_lanes<Lane>();
     if (!any(live)) return blocked;
-    const Beam beam = parallel_beam<Method>(s, r, dir, live);
+    const Beam beam = parallel_beam<Method>(r, dir, live);
     const float tlimit = reduce_max(select(live, r.tmax, Lane(-std::numeric_limits<float>::infinity())));
     constexpr uint32_t kRun = uint32_t(detail::kBvhMaxLeaf);
     for (uint32_t first = 0; first < s.sphere_count; first += kRun) {

@@ -60,7 +60,7 @@ struct OriginBox {
 /// by 2^-22 of its magnitude, without a fused operation) and the same slab
 /// products; a NaN keeps the sphere.
 inline bool beam_reaches_sphere(const Beam& b, const float (&centre)[3], float radius, float tlimit) {
-  float entry_t[3], exit_t[3], reach = 0.f;
+  float entry_t[3], exit_t[3], reach = 0.f;  // the beam of parallel_beam_of_box is local
   for (int k = 0; k < 3; ++k) {
     const float lo = centre[k] - radius, hi = centre[k] + radius;
     const float wlo = lo - std::fabs(lo) * 0x1p-22f, whi = hi + std::fabs(hi) * 0x1p-22f;
