@@ -24,17 +24,25 @@
 
 namespace raypack::RAYPACK_ISA {
 
-/// Per-packet values every box test needs.
+/// Per-packet values every box test needs. Boxes are widened by the
+/// method's margin times a bound on the distance from the origin to the
+/// spheres inside: the reach of the root box from the origin (`widen`, as t
+/// per axis), or, when that is large against the scene's small spheres
+/// (`local`), each box's own reach (`scale`: t per axis per unit of reach;
+/// interval.hpp).
 template <class Lane>
 struct BoxFrame {
-  Vec3<Lane> org, inv, widen;
+  Vec3<Lane> org, inv, scale, widen;
+  bool local;
 };
 
 /// Reciprocal directions (a zero component becomes ±1e12, whose error over
-/// any t that matters is far inside the margin) and the box widening: the
-/// method's margin times a bound on the distance from the origin to any
-/// point of the scene (L1 distance to the far corner of the root box), as t
-/// per axis.
+/// any t that matters is far inside the margin) and the widenings. The
+/// root's reach is the L1 distance to its far corner; a box's own reach is
+/// rounded, which the scale's 2^-10 covers. A packet takes per-box margins
+/// when the root's margin would exceed half the radius below which an eighth
+/// of the tree's spheres lie (Bvh::local_margin_above): a long line, radii
+/// over many orders of magnitude, or the wide margins of naive and geometric.
 template <class Method, class Lane>
 inline BoxFrame<Lane> box_frame(const detail::Bvh& bvh, const RayPacket<Lane>& r) {
   using xsimd::abs;
@@ -50,7 +58,16 @@ inline BoxFrame<Lane> box_frame(const detail::Bvh& bvh, const RayPacket<Lane>& r
   };
   const Lane distance = reach(0, r.org.x) + reach(1, r.org.y) + reach(2, r.org.z);
   const Lane delta = distance * Lane(BvhMargin<Method>::kRelative);
-  return {r.org, inv, {delta * abs(inv.x), delta * abs(inv.y), delta * abs(inv.z)}};
+  const Lane rel(BvhMargin<Method>::kRelative * (1.f + 0x1p-10f));
+  return {r.org, inv, {rel * abs(inv.x), rel * abs(inv.y), rel * abs(inv.z)},
+          {delta * abs(inv.x), delta * abs(inv.y), delta * abs(inv.z)},
+          any(active(r) && (delta > Lane(bvh.local_margin_above)))};
+}
+
+/// The widening a beam or a single ray carries: per unit of reach when local.
+template <class Lane>
+inline const Vec3<Lane>& carried_widening(const BoxFrame<Lane>& f) {
+  return f.local ? f.scale : f.widen;
 }
 
 /// Lanes whose ray enters child c of `node` (widened) within [tmin, tlimit].
@@ -61,11 +78,19 @@ inline bool lanes_enter(const BoxFrame<Lane>& f, const detail::BvhNode& node, st
                         const Lane& tmin, const Lane& tlimit) {
   using xsimd::max;
   using xsimd::min;
-  const Lane x0 = (Lane(node.lo_x[c]) - f.org.x) * f.inv.x, x1 = (Lane(node.hi_x[c]) - f.org.x) * f.inv.x;
-  const Lane y0 = (Lane(node.lo_y[c]) - f.org.y) * f.inv.y, y1 = (Lane(node.hi_y[c]) - f.org.y) * f.inv.y;
-  const Lane z0 = (Lane(node.lo_z[c]) - f.org.z) * f.inv.z, z1 = (Lane(node.hi_z[c]) - f.org.z) * f.inv.z;
-  const Lane nx = min(x0, x1) - f.widen.x, ny = min(y0, y1) - f.widen.y, nz = min(z0, z1) - f.widen.z;
-  const Lane fx = max(x0, x1) + f.widen.x, fy = max(y0, y1) + f.widen.y, fz = max(z0, z1) + f.widen.z;
+  const Lane lx(node.lo_x[c]), hx(node.hi_x[c]), ly(node.lo_y[c]), hy(node.hi_y[c]);
+  const Lane lz(node.lo_z[c]), hz(node.hi_z[c]);
+  Vec3<Lane> w = f.widen;
+  if (f.local) {
+    const Lane reach =
+        (max(hx - f.org.x, f.org.x - lx) + max(hy - f.org.y, f.org.y - ly)) + max(hz - f.org.z, f.org.z - lz);
+    w = {reach * f.scale.x, reach * f.scale.y, reach * f.scale.z};
+  }
+  const Lane x0 = (lx - f.org.x) * f.inv.x, x1 = (hx - f.org.x) * f.inv.x;
+  const Lane y0 = (ly - f.org.y) * f.inv.y, y1 = (hy - f.org.y) * f.inv.y;
+  const Lane z0 = (lz - f.org.z) * f.inv.z, z1 = (hz - f.org.z) * f.inv.z;
+  const Lane nx = min(x0, x1) - w.x, ny = min(y0, y1) - w.y, nz = min(z0, z1) - w.z;
+  const Lane fx = max(x0, x1) + w.x, fy = max(y0, y1) + w.y, fz = max(z0, z1) + w.z;
   return any(max(max(nx, ny), max(nz, tmin)) <= min(min(fx, fy), min(fz, tlimit)));
 }
 
@@ -96,17 +121,18 @@ template <class Lane, class Fn>
 inline void for_each_single(const BoxFrame<Lane>& f, const RayPacket<Lane>& r, const MaskOf<Lane>& live, Fn&& fn) {
   constexpr std::size_t W = kWidth<Lane>;
   alignas(64) float v[13][W];
+  const Vec3<Lane>& widening = carried_widening(f);
   const Lane* src[13] = {&r.org.x, &r.org.y, &r.org.z, &r.dir.x, &r.dir.y, &r.dir.z, &r.tmin, &r.tmax,
-                         &f.inv.x, &f.inv.y, &f.inv.z, &f.widen.x, &f.widen.y};
+                         &f.inv.x, &f.inv.y, &f.inv.z, &widening.x, &widening.y};
   for (int k = 0; k < 13; ++k) store(*src[k], v[k]);
   alignas(64) float wz[W], on[W];
-  store(f.widen.z, wz);
+  store(widening.z, wz);
   store(select(live, Lane(1.f), Lane(0.f)), on);
   for (std::size_t l = 0; l < W; ++l) {
     if (on[l] == 0.f) continue;
     SingleRay s{{{v[0][l], v[1][l], v[2][l]}, {v[3][l], v[4][l], v[5][l]}, v[6][l], v[7][l]},
                 {v[8][l], v[9][l], v[10][l]}, {v[11][l], v[12][l], wz[l]},
-                {v[8][l] < 0.f, v[9][l] < 0.f, v[10][l] < 0.f}};
+                {v[8][l] < 0.f, v[9][l] < 0.f, v[10][l] < 0.f}, f.local};
     fn(l, s);
   }
 }
@@ -117,6 +143,34 @@ struct BvhStackEntry {
 };
 inline constexpr std::size_t kBvhStackSize = detail::kBvhMaxDepth * (detail::kBvhWidth - 1) + 1;
 
+/// Nearest hit of the packet among the huge spheres (rows after the tree's),
+/// with the traversal's tie rule. Tested first: the ground they usually are
+/// bounds every lane's t before the tree is walked.
+template <class Method, class Lane>
+inline void huge_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPacket<Lane>& hit) {
+  for (std::size_t i = bvh.tree_count; i < bvh.tree_count + bvh.huge_count; ++i) {
+    Lane t = r.tmax;
+    MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(bvh.spheres, i), next_up(hit.t), t);
+    if (!any(m)) continue;
+    const Lane id(id_bits(bvh.spheres.id[i]));
+    m = m && ((t < hit.t) || (id < hit.id));
+    hit.t = select(m, t, hit.t);
+    hit.id = select(m, id, hit.id);
+  }
+}
+
+/// Lanes of the packet some huge sphere other than `skip` blocks.
+template <class Method, class Lane>
+inline MaskOf<Lane> huge_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& r, int32_t skip) {
+  MaskOf<Lane> blocked = no_lanes<Lane>();
+  for (std::size_t i = bvh.tree_count; i < bvh.tree_count + bvh.huge_count; ++i) {
+    if (bvh.spheres.id[i] == skip) continue;
+    Lane t = r.tmax;
+    blocked = blocked || Method::intersect(r, broadcast_leaf_sphere<Lane>(bvh.spheres, i), r.tmax, t);
+  }
+  return blocked;
+}
+
 /// Nearest hit through the BVH. Among equal t the lowest sphere index wins,
 /// as in brute force: a sphere at exactly the current t is accepted when its
 /// index is lower, and boxes are entered up to and including the current t.
@@ -125,8 +179,9 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
   if (bvh.nodes.empty()) return;
   const MaskOf<Lane> live = active(r);
   if (!any(live)) return;
+  if (bvh.huge_count != 0) huge_nearest<Method>(bvh, r, hit);
   const BoxFrame<Lane> frame = box_frame<Method>(bvh, r);
-  const Beam beam = make_beam(frame.org, frame.inv, frame.widen, r.tmin, live);
+  const Beam beam = make_beam(frame.org, frame.inv, carried_widening(frame), frame.local, r.tmin, live);
   if (!beam_pays<Lane>(bvh, beam)) {
     constexpr std::size_t W = kWidth<Lane>;
     alignas(64) float t[W], id[W];
@@ -186,15 +241,14 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
   }
 }
 
-/// Lanes for which some sphere lies in [tmin, tmax); a lane drops out (its t
-/// range emptied) at its first blocker, the packet once every lane is done.
+/// bvh_occluded over the tree's spheres only.
 template <class Method, class Lane>
-inline MaskOf<Lane> bvh_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& r, int32_t skip = -1) {
+inline MaskOf<Lane> bvh_occluded_tree(const detail::Bvh& bvh, const RayPacket<Lane>& r, int32_t skip) {
   const MaskOf<Lane> inactive = lanes_not(active(r));
   MaskOf<Lane> blocked = no_lanes<Lane>();
   if (bvh.nodes.empty() || all(inactive)) return blocked;
   const BoxFrame<Lane> frame = box_frame<Method>(bvh, r);
-  const Beam beam = make_beam(frame.org, frame.inv, frame.widen, r.tmin, lanes_not(inactive));
+  const Beam beam = make_beam(frame.org, frame.inv, carried_widening(frame), frame.local, r.tmin, lanes_not(inactive));
   if (!beam_pays<Lane>(bvh, beam)) {
     constexpr std::size_t W = kWidth<Lane>;
     alignas(64) float flags[W] = {};
@@ -236,6 +290,20 @@ inline MaskOf<Lane> bvh_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& 
     }
   }
   return blocked;
+}
+
+/// Lanes for which some sphere lies in [tmin, tmax): the huge spheres first,
+/// then the tree for the lanes they leave open; a lane drops out (its t
+/// range emptied) at its first blocker, the packet once every lane is done.
+template <class Method, class Lane>
+inline MaskOf<Lane> bvh_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& r, int32_t skip = -1) {
+  if (bvh.huge_count == 0) return bvh_occluded_tree<Method>(bvh, r, skip);
+  const MaskOf<Lane> blocked = huge_occluded<Method>(bvh, r, skip);
+  const MaskOf<Lane> open = active(r) && lanes_not(blocked);
+  if (!any(open)) return blocked;
+  const Lane inf(std::numeric_limits<float>::infinity());
+  const RayPacket<Lane> rest = {r.org, r.dir, select(open, r.tmin, inf), select(open, r.tmax, -inf)};
+  return blocked || bvh_occluded_tree<Method>(bvh, rest, skip);
 }
 
 }  // namespace raypack::RAYPACK_ISA

@@ -19,36 +19,30 @@ namespace raypack::RAYPACK_ISA {
 
 /// The beam of rays along `dir` from anywhere in the box [olo, ohi], from
 /// t = tmin on. The widening is the BVH's (box_frame in bvh/traverse.hpp):
-/// the method's margin times a bound on the distance from any origin in the
-/// box to any point of the spheres' box, as t along each axis.
+/// each sphere's box is widened by the method's margin times its own reach
+/// from the origin box (beam_spheres), as t along each axis.
 template <class Method>
-inline Beam parallel_beam_of_box(const detail::SceneView& s, const float (&olo)[3], const float (&ohi)[3],
-                                 const float (&dir)[3], float tmin) {
+inline Beam parallel_beam_of_box(const float (&olo)[3], const float (&ohi)[3], const float (&dir)[3], float tmin) {
   Beam b;
-  float distance = 0.f;
   b.coherent = true;
+  b.local = true;
   for (int k = 0; k < 3; ++k) {
     b.olo[k] = olo[k], b.ohi[k] = ohi[k];
     // box_frame's reciprocal: a zero component becomes ±1e12.
     const float mag = std::max(std::fabs(dir[k]), 1e-12f);
     b.ilo[k] = b.ihi[k] = dir[k] < 0.f ? -(1.f / mag) : 1.f / mag;
-    distance += std::max({std::fabs(s.box_lo[k] - b.olo[k]), std::fabs(s.box_hi[k] - b.olo[k]),
-                          std::fabs(s.box_lo[k] - b.ohi[k]), std::fabs(s.box_hi[k] - b.ohi[k])});
+    b.scale[k] = BvhMargin<Method>::kRelative * (1.f + 0x1p-10f) * std::fabs(b.ilo[k]);
     const bool up = b.ilo[k] > 0.f;
     b.entry_row[k] = uint32_t(2 * k) + (up ? 0u : 1u), b.exit_row[k] = uint32_t(2 * k) + (up ? 1u : 0u);
     b.entry_org[k] = up ? b.ohi[k] : b.olo[k], b.exit_org[k] = up ? b.olo[k] : b.ohi[k];
   }
-  // Rounded up a little: the sum and product round, the bound must not shrink.
-  const float delta = distance * BvhMargin<Method>::kRelative * 1.001f;
-  for (int k = 0; k < 3; ++k) b.widen[k] = delta * std::fabs(b.ilo[k]);
   b.tmin = tmin;
   return b;
 }
 
 /// The beam of packet `r`, every ray along `dir`, over its live lanes.
 template <class Method, class Lane>
-inline Beam parallel_beam(const detail::SceneView& s, const RayPacket<Lane>& r, const float (&dir)[3],
-                          const MaskOf<Lane>& live) {
+inline Beam parallel_beam(const RayPacket<Lane>& r, const float (&dir)[3], const MaskOf<Lane>& live) {
   const Lane inf(std::numeric_limits<float>::infinity());
   const Lane* o[3] = {&r.org.x, &r.org.y, &r.org.z};
   float olo[3], ohi[3];
@@ -56,7 +50,7 @@ inline Beam parallel_beam(const detail::SceneView& s, const RayPacket<Lane>& r, 
     olo[k] = reduce_min(select(live, *o[k], inf));
     ohi[k] = reduce_max(select(live, *o[k], -inf));
   }
-  return parallel_beam_of_box<Method>(s, olo, ohi, dir, reduce_min(select(live, r.tmin, inf)));
+  return parallel_beam_of_box<Method>(olo, ohi, dir, reduce_min(select(live, r.tmin, inf)));
 }
 
 /// Scenes with fewer spheres keep occluded_any.
@@ -78,7 +72,7 @@ inline MaskOf<Lane> occluded_parallel(const detail::SceneView& s, const RayPacke
     const MaskOf<Lane> inactive = lanes_not(live);
     MaskOf<Lane> blocked = no_lanes<Lane>();
     if (!any(live)) return blocked;
-    const Beam beam = parallel_beam<Method>(s, r, dir, live);
+    const Beam beam = parallel_beam<Method>(r, dir, live);
     const float tlimit = reduce_max(select(live, r.tmax, Lane(-std::numeric_limits<float>::infinity())));
     constexpr uint32_t kRun = uint32_t(detail::kBvhMaxLeaf);
     for (uint32_t first = 0; first < s.sphere_count; first += kRun) {
