@@ -18,7 +18,7 @@ inline HitPacket<Lane> no_hit(const RayPacket<Lane>& r) {
 /// Spheres are tested in index order (nearest_epilog's tie rule: among equal
 /// t the lowest index wins); any other traversal must keep that rule.
 template <class Method, class Lane>
-inline void intersect_nearest(const detail::SceneView& s, const RayPacket<Lane>& r,
+inline void brute_nearest(const detail::SceneView& s, const RayPacket<Lane>& r,
                               HitPacket<Lane>& hit) {
   for (std::size_t i = 0; i < s.sphere_count; ++i) {
     Lane t = hit.t;
@@ -27,17 +27,17 @@ inline void intersect_nearest(const detail::SceneView& s, const RayPacket<Lane>&
   }
 }
 
-/// intersect_nearest for packets whose rays all start at the point the
+/// brute_nearest for packets whose rays all start at the point the
 /// `shared` constants were built for, over the spheres index(0) ..
 /// index(count - 1) (ascending). A sphere is skipped unless some lane
-/// passes b² + k >= 0 (b = f·d): r² - |f|² + b² is the perpendicular-distance
-/// discriminant up to rounding, and k carries a slack far above that rounding,
+/// passes b² + disc_bound >= 0 (b = f·d): r² - |f|² + b² is the perpendicular-distance
+/// discriminant up to rounding, and disc_bound carries a slack far above that rounding,
 /// so the skip never drops a sphere the method's exact test accepts. Methods
 /// that keep their own float behaviour on display (naive, geometric) opt out.
 /// Forced inline: called out of line, the packets would go through memory
 /// on every call.
 template <class Method, class Lane, class Index>
-RAYPACK_HOT_INLINE void intersect_nearest_shared_origin(const detail::SceneView& s,
+RAYPACK_HOT_INLINE void shared_origin_nearest(const detail::SceneView& s,
                                             const detail::SharedOriginSpheres& shared,
                                             const RayPacket<Lane>& r, HitPacket<Lane>& hit,
                                             const Index& index, std::size_t count) {
@@ -56,7 +56,7 @@ RAYPACK_HOT_INLINE void intersect_nearest_shared_origin(const detail::SceneView&
     };
     auto maybe = [&](std::size_t i) {
       const Lane b = filter_dot(Vec3<Lane>{Lane(shared.fx[i]), Lane(shared.fy[i]), Lane(shared.fz[i])}, r.dir);
-      return filter_fma(b, b, Lane(shared.k[i])) >= Lane(0.f);
+      return filter_fma(b, b, Lane(shared.disc_bound[i])) >= Lane(0.f);
     };
     // Four spheres per branch: most groups are rejected by one test of all
     // four masks. Spheres still reach the exact test in index order (the tie rule).
@@ -77,18 +77,18 @@ RAYPACK_HOT_INLINE void intersect_nearest_shared_origin(const detail::SceneView&
 
 /// Every sphere of the scene, in index order.
 template <class Method, class Lane>
-RAYPACK_HOT_INLINE void intersect_nearest_shared_origin(const detail::SceneView& s,
+RAYPACK_HOT_INLINE void shared_origin_nearest(const detail::SceneView& s,
                                             const detail::SharedOriginSpheres& shared,
                                             const RayPacket<Lane>& r, HitPacket<Lane>& hit) {
-  intersect_nearest_shared_origin<Method>(s, shared, r, hit, [](std::size_t k) { return k; }, s.sphere_count);
+  shared_origin_nearest<Method>(s, shared, r, hit, [](std::size_t k) { return k; }, s.sphere_count);
 }
 
 /// Lanes for which some sphere lies in [tmin, tmax); stops once every active
 /// lane is blocked. Tests spheres index(0), ..., index(count - 1). Sphere
 /// `skip` (-1: none) is not tested: the shading code passes the sphere a
-/// shadow packet leaves (see trace_occluded).
+/// shadow packet leaves (see scene_occluded).
 template <class Method, class Lane, class Index>
-inline MaskOf<Lane> occluded_any(const detail::SceneView& s, const RayPacket<Lane>& r, Index index, std::size_t count,
+inline MaskOf<Lane> brute_occluded(const detail::SceneView& s, const RayPacket<Lane>& r, Index index, std::size_t count,
                                  int32_t skip) {
   const MaskOf<Lane> inactive = lanes_not(active(r));
   MaskOf<Lane> blocked = no_lanes<Lane>();
@@ -104,8 +104,8 @@ inline MaskOf<Lane> occluded_any(const detail::SceneView& s, const RayPacket<Lan
 
 /// Every sphere of the scene, in index order.
 template <class Method, class Lane>
-inline MaskOf<Lane> occluded_any(const detail::SceneView& s, const RayPacket<Lane>& r, int32_t skip = -1) {
-  return occluded_any<Method>(s, r, [](std::size_t k) { return k; }, s.sphere_count, skip);
+inline MaskOf<Lane> brute_occluded(const detail::SceneView& s, const RayPacket<Lane>& r, int32_t skip = -1) {
+  return brute_occluded<Method>(s, r, [](std::size_t k) { return k; }, s.sphere_count, skip);
 }
 
 }  // namespace raypack::RAYPACK_ISA

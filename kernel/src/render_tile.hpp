@@ -121,7 +121,7 @@ __attribute__((noinline)) void render_tile_casting(const detail::SceneView& scen
   }
   for (std::size_t p = 0; p < packets; ++p) {
     hits[p] = no_hit(rays[p]);
-    trace_nearest_listed<Method>(scene, cam.spheres, listed, listed_count, rays[p], hits[p]);
+    listed_shared_origin_nearest<Method>(scene, cam.spheres, listed, listed_count, rays[p], hits[p]);
   }
   if constexpr (!runs(kLast, RenderStage::Surface)) {
     for (std::size_t p = 0; p < packets; ++p) cut_sum = cut_sum + hits[p].t + hits[p].id;
@@ -186,11 +186,11 @@ inline void render_tile(const detail::SceneView& scene, const detail::CameraFram
   uint32_t listed_count = 0;
   const bool culled = planes.valid && scene.bvh == nullptr && scene.sphere_count <= kTileCullMax;
   TileScene tile_scene;
-  const bool own_scene =
+  const bool use_tile_scene =
       planes.valid && scene.bvh != nullptr && bvh_tile_scene<Method, Lane>(*scene.bvh, cam, planes, tile_scene);
-  if (culled || own_scene) {
+  if (culled || use_tile_scene) {
     if (culled && scene.sphere_count != 0) listed_count = tile_spheres<Lane>(scene, cam.spheres, planes, listed);
-    if (own_scene) listed_count = uint32_t(tile_scene.count);
+    if (use_tile_scene) listed_count = uint32_t(tile_scene.count);
     if (listed_count == 0) {
       if constexpr (!runs(kLast, RenderStage::Store)) return;  // the background is stored
       for (uint32_t y = tile.y0; y < tile.y1; ++y) {
@@ -221,12 +221,12 @@ inline void render_tile(const detail::SceneView& scene, const detail::CameraFram
         continue;
       }
       HitPacket<Lane> hit = no_hit(ray);
-      if (own_scene) {
+      if (use_tile_scene) {
         tile_scene_nearest<Method>(tile_scene, ray, hit);
       } else if (culled) {
-        trace_nearest_listed<Method>(scene, cam.spheres, listed, listed_count, ray, hit);
+        listed_shared_origin_nearest<Method>(scene, cam.spheres, listed, listed_count, ray, hit);
       } else {
-        trace_nearest_camera<Method>(scene, cam.spheres, ray, hit);
+        scene_shared_origin_nearest<Method>(scene, cam.spheres, ray, hit);
       }
       Lane packet_shadow_rays(0.f);
       if constexpr (!runs(kLast, RenderStage::Store)) {

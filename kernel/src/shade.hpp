@@ -34,7 +34,7 @@ RAYPACK_HOT_INLINE Vec3<Lane> occlusion_origin(const SphereLanes<Lane>& s, const
 
 /// min(v, FLT_MAX) for v >= 0, so +inf becomes the largest float.
 template <class Lane>
-inline Lane saturate(const Lane& v) {
+inline Lane clamp_to_float_max(const Lane& v) {
   const Lane top(std::numeric_limits<float>::max());
   return select(v < top, v, top);
 }
@@ -106,10 +106,10 @@ inline Vec3<Lane> shade_surface(const detail::SceneView& s, const detail::Render
         const RayPacket<Lane> shadow = {surface.origin, to_light, select(lit, Lane(0.f), inf), select(lit, inf, -inf)};
         shadow_rays = shadow_rays + select(lit, Lane(1.f), Lane(0.f));
         if (casters != nullptr) {
-          lit = lit && lanes_not(occluded_listed<Method>(s, shadow, casters->list(l), casters->count(l), uniform_id));
+          lit = lit && lanes_not(listed_occluded<Method>(s, shadow, casters->list(l), casters->count(l), uniform_id));
         } else {
           const float dir[3] = {s.light_x[l], s.light_y[l], s.light_z[l]};
-          lit = lit && lanes_not(trace_occluded_along<Method>(s, shadow, dir, uniform_id));
+          lit = lit && lanes_not(scene_parallel_occluded<Method>(s, shadow, dir, uniform_id));
         }
       }
       const Lane cos_lit = select(lit, cos_theta, Lane(0.f));
@@ -117,8 +117,8 @@ inline Vec3<Lane> shade_surface(const detail::SceneView& s, const detail::Render
     }
     // Pixels stay finite whatever the inputs: a sum of huge lights saturates
     // at FLT_MAX instead of overflowing (and never becomes inf * 0 = NaN).
-    rgb = {saturate(albedo.x * saturate(irradiance.x)), saturate(albedo.y * saturate(irradiance.y)),
-           saturate(albedo.z * saturate(irradiance.z))};
+    rgb = {clamp_to_float_max(albedo.x * clamp_to_float_max(irradiance.x)), clamp_to_float_max(albedo.y * clamp_to_float_max(irradiance.y)),
+           clamp_to_float_max(albedo.z * clamp_to_float_max(irradiance.z))};
   }
   return select(hit_mask, rgb, background);
 }

@@ -12,9 +12,9 @@
 namespace raypack::detail {
 
 /// Per-sphere constants for packets whose rays all start at one point (the
-/// camera): f = origin - centre and k = r² - |f|² + slack, so a packet can
+/// camera): f = origin - centre and disc_bound = r² - |f|² + slack, so a packet can
 /// reject a sphere with one dot product and one FMA per lane (see
-/// intersect_nearest_shared_origin), and f and |f|² as the kernels compute
+/// shared_origin_nearest), and f and |f|² as the kernels compute
 /// them, which the exact test then takes instead of recomputing. `precise`
 /// holds, per sphere, what the precise method's double test derives from the
 /// origin alone (f in double, |f|² - r² and r² in double, the same operations
@@ -28,7 +28,7 @@ struct SharedOriginSpheres {
   const float* fy = nullptr;
   const float* fz = nullptr;
   const float* f2 = nullptr;
-  const float* k = nullptr;
+  const float* disc_bound = nullptr;
   const double* precise = nullptr;
 };
 
@@ -44,7 +44,7 @@ struct SceneView;
 /// compute them. Internal linkage: every unit, baseline or ISA, gets its own
 /// copy, so the linker cannot hand an AVX-compiled one to the scalar path.
 static inline void shared_origin_sphere(const float origin[3], float cx, float cy, float cz, float radius,
-                                        float radius2, float* fx, float* fy, float* fz, float* f2, float* k,
+                                        float radius2, float* fx, float* fy, float* fz, float* f2, float* disc_bound,
                                         double* precise) {
   // f exactly as the kernels compute it (one float subtraction per component).
   *fx = origin[0] - cx;
@@ -57,8 +57,8 @@ static inline void shared_origin_sphere(const float origin[3], float cx, float c
   const double r2 = double(radius2);
   // Slack of 2^-18 (|f|² + r²) + 2^-100: far above the float errors of the
   // exact test, as in StableMethod's own filter; beyond |f|² = 2^100 (where
-  // float products could overflow) k = inf, so the filter never rejects.
-  *k = d2 < 0x1p100 ? float(r2 - d2 + (d2 + std::fabs(r2)) * 0x1p-18 + 0x1p-100)
+  // float products could overflow) disc_bound = inf, so the filter never rejects.
+  *disc_bound = d2 < 0x1p100 ? float(r2 - d2 + (d2 + std::fabs(r2)) * 0x1p-18 + 0x1p-100)
                     : std::numeric_limits<float>::infinity();
   if (precise == nullptr) return;
   // PreciseMethod's per-lane steps, once: f = o - c in double from the

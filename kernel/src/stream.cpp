@@ -120,7 +120,7 @@ Status intersect(const Scene& scene, const Options& options, std::size_t count, 
   const detail::IsaKernels& k = detail::kernels(chosen);
   detail::for_stream_chunks(count, detail::stream_threads(count, options.threads),
                             [&](std::size_t b, std::size_t e, unsigned) {
-                              k.intersect_stream(view, method, shared, b, e, rays, hits);
+                              k.stream_nearest(view, method, shared, b, e, rays, hits);
                             });
   return {};
 }
@@ -139,7 +139,7 @@ Status occluded(const Scene& scene, const Options& options, std::size_t count, c
   const detail::IsaKernels& k = detail::kernels(chosen);
   detail::for_stream_chunks(count, detail::stream_threads(count, options.threads),
                             [&](std::size_t b, std::size_t e, unsigned) {
-                              k.occluded_stream(view, method, b, e, rays, occluded);
+                              k.stream_occluded(view, method, b, e, rays, occluded);
                             });
   return {};
 }

@@ -182,7 +182,7 @@ inline void store_stream(const Lane& value, float* dst, std::size_t i, std::size
 /// correctly rounded t; the others trace the unit packet, and those with
 /// kRefinesInDouble take the double root of their hit on the caller packet.
 template <class Method, class Lane>
-inline void intersect_stream(const detail::SceneView& scene, const detail::SharedOriginSpheres* shared,
+inline void stream_nearest(const detail::SceneView& scene, const detail::SharedOriginSpheres* shared,
                              std::size_t begin, std::size_t end, const RayStream& rays, const HitStream& hits) {
   constexpr std::size_t W = kWidth<Lane>;
   constexpr bool kCaller = Method::kTracesCallerRay;
@@ -193,9 +193,9 @@ inline void intersect_stream(const detail::SceneView& scene, const detail::Share
     const RayPacket<Lane>& ray = kCaller ? packet.caller : packet.unit;
     HitPacket<Lane> hit = no_hit(ray);
     if (shared != nullptr && (!kCaller || caller_directions_unit(packet))) {
-      trace_nearest_camera<Method>(scene, *shared, ray, hit);
+      scene_shared_origin_nearest<Method>(scene, *shared, ray, hit);
     } else {
-      trace_nearest<Method>(scene, ray, hit);
+      scene_nearest<Method>(scene, ray, hit);
     }
     const MaskOf<Lane> hit_mask = is_hit(hit);
     const bool wants_spheres = any(hit_mask) && (kCaller || Method::kRefinesInDouble || hits.ng_x != nullptr);
@@ -227,14 +227,14 @@ inline void intersect_stream(const detail::SceneView& scene, const detail::Share
 }
 
 template <class Method, class Lane>
-inline void occluded_stream(const detail::SceneView& scene, std::size_t begin, std::size_t end,
+inline void stream_occluded(const detail::SceneView& scene, std::size_t begin, std::size_t end,
                             const RayStream& rays, uint8_t* occluded) {
   constexpr std::size_t W = kWidth<Lane>;
   for (std::size_t i = begin; i < end; i += W) {
     const std::size_t n = std::min(W, end - i);
     const StreamPacket<Lane> packet = load_stream_packet<Lane, Method::kTracesCallerRay>(rays, i, n);
     const MaskOf<Lane> blocked =
-        trace_occluded<Method>(scene, Method::kTracesCallerRay ? packet.caller : packet.unit);
+        scene_occluded<Method>(scene, Method::kTracesCallerRay ? packet.caller : packet.unit);
     alignas(64) float flags[W];
     store(select(blocked, Lane(1.f), Lane(0.f)), flags);
     for (std::size_t k = 0; k < n; ++k) occluded[i + k] = flags[k] != 0.f;

@@ -93,7 +93,7 @@ void expect_grid_matches_brute(const detail::SceneView& view, const std::vector<
     const k::RayPacket<float> r = {{q.org[0], q.org[1], q.org[2]}, {q.dir[0], q.dir[1], q.dir[2]}, 0.f,
                                    std::numeric_limits<float>::infinity()};
     const detail::ShadowGrid* g = k::shadow_grid_for<Method>(view, r, true);
-    const bool brute = k::occluded_any<Method>(view, r);
+    const bool brute = k::brute_occluded<Method>(view, r);
     if (g == nullptr) continue;
     ++*served;
     EXPECT_EQ(k::grid_occluded<Method>(*g, view, r, true, -1), brute)

@@ -144,7 +144,7 @@ class Builder {
   }
   /// Whether a child may still be split to fill a free slot of its node: a
   /// slot costs nothing (the 8 boxes are tested in one go), a sphere test does.
-  static bool fills_slot(const Child& c) { return c.range.size() > 1 && (!c.leaf || c.range.size() > kSlotLeaf); }
+  static bool can_fill_free_slot(const Child& c) { return c.range.size() > 1 && (!c.leaf || c.range.size() > kSlotLeaf); }
   /// A leaf lists its spheres by scene index. Everything else in the tree
   /// depends only on which spheres each range holds, never on their order in
   /// it, so the partitions are free to reorder (and do, differently on one
@@ -328,7 +328,7 @@ std::size_t Builder::plan_node(const Child& first, std::size_t depth, Child (&ch
     std::size_t pick = kBvhWidth;
     double area = -1.0;
     for (std::size_t c = 0; c < count; ++c)
-      if (fills_slot(children[c]) && children[c].range.box.half_area() > area)
+      if (can_fill_free_slot(children[c]) && children[c].range.box.half_area() > area)
         pick = c, area = children[c].range.box.half_area();
     if (pick == kBvhWidth) break;
     Range left, right;

@@ -100,7 +100,7 @@ inline C box_reach(const Beam& b, int k, const C& entry_plane, const C& exit_pla
 
 /// Bits of the children some ray of the beam may enter within [tmin, tlimit];
 /// `near` gets a lower bound of each child's entry t. The beam must be
-/// coherent (beam_pays): with one direction sign per axis, the extreme slab
+/// coherent (beam_is_tight): with one direction sign per axis, the extreme slab
 /// distances come from one plane and one end of the origin interval each.
 /// Along +x, entry is least at the lo plane seen from the largest origin,
 /// (lo - ohi)·inv, and exit greatest at the hi plane from the smallest, and

@@ -27,7 +27,7 @@ struct TileScene {
   static constexpr std::size_t kMax = 192;
   static constexpr std::size_t kRows = kMax + detail::kSpherePadding;
   alignas(64) float cx[kRows], cy[kRows], cz[kRows], radius[kRows], radius2[kRows];
-  alignas(64) float fx[kRows], fy[kRows], fz[kRows], f2[kRows], k[kRows];
+  alignas(64) float fx[kRows], fy[kRows], fz[kRows], f2[kRows], disc_bound[kRows];
   alignas(64) float id_bits[kRows];  ///< scene index of each row, as int32 bits (the form HitPacket::id has)
   double precise[kMax * detail::SharedOriginSpheres::kDoublesPerSphere];
   std::size_t count = 0;
@@ -129,21 +129,21 @@ inline bool bvh_tile_scene(const detail::Bvh& bvh, const detail::CameraFrame& ca
     out.radius[i] = bvh.spheres.radius[at], out.radius2[i] = bvh.spheres.radius2[at];
     out.id_bits[i] = id_bits(bvh.spheres.id[at]);
     detail::shared_origin_sphere(o, out.cx[i], out.cy[i], out.cz[i], out.radius[i], out.radius2[i], &out.fx[i],
-                                 &out.fy[i], &out.fz[i], &out.f2[i], &out.k[i],
+                                 &out.fy[i], &out.fz[i], &out.f2[i], &out.disc_bound[i],
                                  precise ? out.precise + i * detail::SharedOriginSpheres::kDoublesPerSphere : nullptr);
   }
   // Padding rows: no ray hits them (r² = -1), as the scene's own.
   const std::size_t padded = (count + detail::kSpherePadding - 1) / detail::kSpherePadding * detail::kSpherePadding;
   for (std::size_t i = count; i < padded; ++i) {
     out.cx[i] = out.cy[i] = out.cz[i] = 0.f, out.radius[i] = 0.f, out.radius2[i] = -1.f;
-    out.fx[i] = out.fy[i] = out.fz[i] = out.f2[i] = out.k[i] = 0.f, out.id_bits[i] = id_bits(-1);
+    out.fx[i] = out.fy[i] = out.fz[i] = out.f2[i] = out.disc_bound[i] = 0.f, out.id_bits[i] = id_bits(-1);
   }
   out.count = count;
   out.view = {};
   out.view.sphere_count = count, out.view.padded_count = padded;
   out.view.cx = out.cx, out.view.cy = out.cy, out.view.cz = out.cz;
   out.view.radius = out.radius, out.view.radius2 = out.radius2;
-  out.shared = {out.fx, out.fy, out.fz, out.f2, out.k, precise ? out.precise : nullptr};
+  out.shared = {out.fx, out.fy, out.fz, out.f2, out.disc_bound, precise ? out.precise : nullptr};
   return true;
 }
 
@@ -151,7 +151,7 @@ inline bool bvh_tile_scene(const detail::Bvh& bvh, const detail::CameraFrame& ca
 /// rows, then each hit lane's row becomes its scene index.
 template <class Method, class Lane>
 inline void tile_scene_nearest(const TileScene& ts, const RayPacket<Lane>& r, HitPacket<Lane>& hit) {
-  intersect_nearest_shared_origin<Method>(ts.view, ts.shared, r, hit);
+  shared_origin_nearest<Method>(ts.view, ts.shared, r, hit);
   const MaskOf<Lane> hit_mask = is_hit(hit);
   if (any(hit_mask)) hit.id = select(hit_mask, gather(ts.id_bits, select(hit_mask, hit.id, Lane(id_bits(0)))), hit.id);
 }

@@ -1,5 +1,5 @@
 // Packet traversal of the sphere BVH: nearest hit and any hit, with the same
-// contract as intersect_nearest / occluded_any (intersect.hpp), so results are
+// contract as brute_nearest / brute_occluded (intersect.hpp), so results are
 // bit-identical to brute force.
 //
 // A packet meets a node as one when it is a tight beam (one direction sign
@@ -15,6 +15,7 @@
 
 #include <limits>
 
+#include "../hit_epilog.hpp"
 #include "../packet.hpp"
 #include "bvh.hpp"
 #include "interval.hpp"
@@ -106,7 +107,7 @@ inline SphereLanes<Lane> broadcast_leaf_sphere(const detail::BvhLeafSpheres& l, 
 inline constexpr float kBeamOriginSpread = 1.f / 64.f;
 
 template <class Lane>
-inline bool beam_pays(const detail::Bvh& bvh, const Beam& beam) {
+inline bool beam_is_tight(const detail::Bvh& bvh, const Beam& beam) {
   if constexpr (kWidth<Lane> == 1) {
     return true;  // a one-ray beam is exact
   } else {
@@ -182,7 +183,7 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
   if (bvh.huge_count != 0) huge_nearest<Method>(bvh, r, hit);
   const BoxFrame<Lane> frame = box_frame<Method>(bvh, r);
   const Beam beam = make_beam(frame.org, frame.inv, carried_widening(frame), frame.local, r.tmin, live);
-  if (!beam_pays<Lane>(bvh, beam)) {
+  if (!beam_is_tight<Lane>(bvh, beam)) {
     constexpr std::size_t W = kWidth<Lane>;
     alignas(64) float t[W], id[W];
     store(hit.t, t), store(hit.id, id);
@@ -205,21 +206,14 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
     if (detail::BvhRef::is_leaf(e.ref)) {
       const uint32_t first = detail::BvhRef::first(e.ref), count = detail::BvhRef::count(e.ref);
       bool changed = false;
-      Lane upto = next_up(hit.t);  // accepts t == hit.t, for the index tie rule
+      Lane t_bound_with_ties = next_up(hit.t);  // accepts t == hit.t, for the index tie rule
       for (uint32_t bits = beam_spheres<Lane>(beam, bvh.spheres.cx.data(), bvh.spheres.cy.data(), bvh.spheres.cz.data(),
                                                          bvh.spheres.radius.data(), first, count, limit); bits != 0; bits &= bits - 1) {
         const uint32_t i = first + uint32_t(__builtin_ctz(bits));
         Lane t = r.tmax;  // set by intersect where it returns a hit
-        MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(bvh.spheres, i), upto, t);
-        if (!any(m)) continue;
-        const Lane id(id_bits(bvh.spheres.id[i]));
-        // id < hit.id compares int32 bits as floats: exact for indices (>= 0);
-        // a miss (-1) is a NaN pattern and compares false, so only t < hit.t counts.
-        m = m && ((t < hit.t) || (id < hit.id));
-        if (!any(m)) continue;
-        hit.t = select(m, t, hit.t);
-        hit.id = select(m, id, hit.id);
-        upto = next_up(hit.t);
+        const MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(bvh.spheres, i), t_bound_with_ties, t);
+        if (!nearest_epilog_any_order(m, t, bvh.spheres.id[i], hit)) continue;
+        t_bound_with_ties = next_up(hit.t);
         changed = true;
       }
       if (changed) limit = reduce_max(select(live, hit.t, -inf));
@@ -243,13 +237,13 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
 
 /// bvh_occluded over the tree's spheres only.
 template <class Method, class Lane>
-inline MaskOf<Lane> bvh_occluded_tree(const detail::Bvh& bvh, const RayPacket<Lane>& r, int32_t skip) {
+inline MaskOf<Lane> bvh_tree_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& r, int32_t skip) {
   const MaskOf<Lane> inactive = lanes_not(active(r));
   MaskOf<Lane> blocked = no_lanes<Lane>();
   if (bvh.nodes.empty() || all(inactive)) return blocked;
   const BoxFrame<Lane> frame = box_frame<Method>(bvh, r);
   const Beam beam = make_beam(frame.org, frame.inv, carried_widening(frame), frame.local, r.tmin, lanes_not(inactive));
-  if (!beam_pays<Lane>(bvh, beam)) {
+  if (!beam_is_tight<Lane>(bvh, beam)) {
     constexpr std::size_t W = kWidth<Lane>;
     alignas(64) float flags[W] = {};
     for_each_single(frame, r, lanes_not(inactive), [&](std::size_t l, const SingleRay& s) {
@@ -274,8 +268,7 @@ inline MaskOf<Lane> bvh_occluded_tree(const detail::Bvh& bvh, const RayPacket<La
         Lane t = r.tmax;  // set by intersect where it returns a hit
         const MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(bvh.spheres, i), tlimit, t);
         if (!any(m)) continue;
-        blocked = blocked || m;
-        if (all(blocked || inactive)) return blocked;
+        if (occluded_epilog(m, inactive, blocked)) return blocked;
         tlimit = select(blocked, -inf, tlimit);
         limit = reduce_max(select(lanes_not(inactive), tlimit, -inf));
       }
@@ -297,13 +290,13 @@ inline MaskOf<Lane> bvh_occluded_tree(const detail::Bvh& bvh, const RayPacket<La
 /// range emptied) at its first blocker, the packet once every lane is done.
 template <class Method, class Lane>
 inline MaskOf<Lane> bvh_occluded(const detail::Bvh& bvh, const RayPacket<Lane>& r, int32_t skip = -1) {
-  if (bvh.huge_count == 0) return bvh_occluded_tree<Method>(bvh, r, skip);
+  if (bvh.huge_count == 0) return bvh_tree_occluded<Method>(bvh, r, skip);
   const MaskOf<Lane> blocked = huge_occluded<Method>(bvh, r, skip);
   const MaskOf<Lane> open = active(r) && lanes_not(blocked);
   if (!any(open)) return blocked;
   const Lane inf(std::numeric_limits<float>::infinity());
   const RayPacket<Lane> rest = {r.org, r.dir, select(open, r.tmin, inf), select(open, r.tmax, -inf)};
-  return blocked || bvh_occluded_tree<Method>(bvh, rest, skip);
+  return blocked || bvh_tree_occluded<Method>(bvh, rest, skip);
 }
 
 }  // namespace raypack::RAYPACK_ISA

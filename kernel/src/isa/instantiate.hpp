@@ -36,13 +36,13 @@ void render_tile_entry(const detail::SceneView& scene, const detail::CameraFrame
 template <class Lane>
 void intersect_entry(const detail::SceneView& scene, Method method, const detail::SharedOriginSpheres* shared,
                      std::size_t begin, std::size_t end, const RayStream& rays, const HitStream& hits) {
-  with_method(method, [&](auto m) { intersect_stream<decltype(m), Lane>(scene, shared, begin, end, rays, hits); });
+  with_method(method, [&](auto m) { stream_nearest<decltype(m), Lane>(scene, shared, begin, end, rays, hits); });
 }
 
 template <class Lane>
 void occluded_entry(const detail::SceneView& scene, Method method, std::size_t begin,
                     std::size_t end, const RayStream& rays, uint8_t* occluded) {
-  with_method(method, [&](auto m) { occluded_stream<decltype(m), Lane>(scene, begin, end, rays, occluded); });
+  with_method(method, [&](auto m) { stream_occluded<decltype(m), Lane>(scene, begin, end, rays, occluded); });
 }
 
 template <class Lane>

@@ -22,13 +22,13 @@ struct IsaKernels {
                       uint64_t* shadow_rays);
   /// Nearest hits of rays [begin, end) of a validated stream; `shared` is null
   /// or the spheres seen from the one origin all these rays start at.
-  void (*intersect_stream)(const SceneView& scene, Method method, const SharedOriginSpheres* shared,
+  void (*stream_nearest)(const SceneView& scene, Method method, const SharedOriginSpheres* shared,
                            std::size_t begin, std::size_t end, const RayStream& rays, const HitStream& hits);
   /// Index of the first ray of the stream the API must refuse (count if none),
   /// and whether all rays share ray 0's origin. Pointers are not null.
   std::size_t (*first_invalid_ray)(std::size_t count, const RayStream& rays, bool* shared_origin);
   /// Occlusion of rays [begin, end) of a validated stream.
-  void (*occluded_stream)(const SceneView& scene, Method method, std::size_t begin,
+  void (*stream_occluded)(const SceneView& scene, Method method, std::size_t begin,
                           std::size_t end, const RayStream& rays, uint8_t* occluded);
 };
 

@@ -44,7 +44,7 @@ struct PreciseMethod {
     return intersect_exact(r, s, tmax, t);
   }
 
-  /// The shared-origin form (intersect_nearest_shared_origin): sphere i's
+  /// The shared-origin form (shared_origin_nearest): sphere i's
   /// double f, |f|² - r² and r² come from SharedOriginSpheres::precise, built
   /// with the operations the per-lane test runs, so t is the same bits.
   template <class Lane>

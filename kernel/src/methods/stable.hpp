@@ -47,7 +47,7 @@ struct StableMethod {
   }
 
   /// The exact test alone, for rays sharing one origin whose caller already
-  /// ran a conservative filter (intersect_nearest_shared_origin), from
+  /// ran a conservative filter (shared_origin_nearest), from
   /// f = o - c and |f|² of sphere i computed once with the same float
   /// operations (SharedOriginSpheres). No fused operations, so every path
   /// agrees bit for bit.

@@ -5,6 +5,7 @@
 // answer is the brute-force answer.
 #pragma once
 
+#include "../hit_epilog.hpp"
 #include "../bvh/interval.hpp"
 #include "../bvh/margin.hpp"
 #include "../bvh/single.hpp"
@@ -45,7 +46,7 @@ inline const detail::ShadowGrid* shadow_grid_for(const detail::SceneView& s, con
 /// Whether some sphere at leaf positions pos[0, count) other than scene
 /// sphere `skip` lies in [tmin, tmax) of one ray.
 template <class Method, class C>
-inline bool listed_occluded(const detail::BvhLeafSpheres& l, const int32_t* pos, std::size_t count,
+inline bool grid_list_occluded(const detail::BvhLeafSpheres& l, const int32_t* pos, std::size_t count,
                             const RayPacket<C>& ray, int32_t skip) {
   constexpr std::size_t CW = kWidth<C>;
   for (std::size_t k = 0; k < count; k += CW) {
@@ -128,8 +129,7 @@ inline MaskOf<Lane> grid_occluded(const detail::ShadowGrid& g, const detail::Sce
           Lane t = r.tmax;
           const MaskOf<Lane> m = Method::intersect(r, sphere, r.tmax, t);
           if (!any(m)) continue;
-          blocked = blocked || m;
-          if (all(blocked || inactive)) return true;
+          if (occluded_epilog(m, inactive, blocked)) return true;
         }
         return false;
       };
@@ -152,8 +152,8 @@ inline MaskOf<Lane> grid_occluded(const detail::ShadowGrid& g, const detail::Sce
     if (on[l] == 0.f) continue;
     // The ray's own direction (within kDirectionTolerance of the grid's), as brute force tests it.
     const RayPacket<C> ray = {{C(ox[l]), C(oy[l]), C(oz[l])}, {C(dx[l]), C(dy[l]), C(dz[l])}, C(tmin[l]), C(tmax[l])};
-    const bool blocked = listed_occluded<Method>(leaves, g.big.data(), g.big_count, ray, skip) ||
-                         listed_occluded<Method>(leaves, g.ids.data() + first[l], last[l] - first[l], ray, skip);
+    const bool blocked = grid_list_occluded<Method>(leaves, g.big.data(), g.big_count, ray, skip) ||
+                         grid_list_occluded<Method>(leaves, g.ids.data() + first[l], last[l] - first[l], ray, skip);
     out[l] = blocked ? 1.f : 0.f;
   }
   return load<Lane>(out) != Lane(0.f);

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 
+#include "../hit_epilog.hpp"
 #include "../bvh/interval.hpp"
 #include "../bvh/margin.hpp"
 #include "../intersect.hpp"
@@ -53,21 +54,21 @@ inline Beam parallel_beam(const RayPacket<Lane>& r, const float (&dir)[3], const
   return parallel_beam_of_box<Method>(olo, ohi, dir, reduce_min(select(live, r.tmin, inf)));
 }
 
-/// Scenes with fewer spheres keep occluded_any.
+/// Scenes with fewer spheres keep brute_occluded.
 inline constexpr std::size_t kParallelCullMin = 24;
 
-/// occluded_any for a packet whose rays all go along `dir` (the same floats
+/// brute_occluded for a packet whose rays all go along `dir` (the same floats
 /// in every lane), same contract and same answer. The scalar path, one ray a
-/// packet, keeps occluded_any.
+/// packet, keeps brute_occluded.
 template <class Method, class Lane>
-inline MaskOf<Lane> occluded_parallel(const detail::SceneView& s, const RayPacket<Lane>& r, const float (&dir)[3],
+inline MaskOf<Lane> parallel_occluded(const detail::SceneView& s, const RayPacket<Lane>& r, const float (&dir)[3],
                                       int32_t skip = -1) {
   if constexpr (kWidth<Lane> == 1) {
-    return occluded_any<Method>(s, r, skip);
+    return brute_occluded<Method>(s, r, skip);
   } else {
     // A few spheres are cheaper tested lane by lane than culled: building
     // and testing the beam costs about as much as 8 to 12 per-lane tests.
-    if (s.box_lo == nullptr || s.sphere_count < kParallelCullMin) return occluded_any<Method>(s, r, skip);
+    if (s.box_lo == nullptr || s.sphere_count < kParallelCullMin) return brute_occluded<Method>(s, r, skip);
     const MaskOf<Lane> live = active(r);
     const MaskOf<Lane> inactive = lanes_not(live);
     MaskOf<Lane> blocked = no_lanes<Lane>();
@@ -84,8 +85,7 @@ inline MaskOf<Lane> occluded_parallel(const detail::SceneView& s, const RayPacke
         Lane t = r.tmax;
         const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), r.tmax, t);
         if (!any(m)) continue;
-        blocked = blocked || m;
-        if (all(blocked || inactive)) return blocked;
+        if (occluded_epilog(m, inactive, blocked)) return blocked;
       }
     }
     return blocked;

@@ -125,12 +125,12 @@ inline bool tile_casters(const detail::SceneView& s, const OriginBox<Lane>* boxe
   return true;
 }
 
-/// occluded_any over the spheres list[0, count) only (a tile's casters), same
+/// brute_occluded over the spheres list[0, count) only (a tile's casters), same
 /// contract: the list holds every sphere that can block these rays.
 template <class Method, class Lane>
-inline MaskOf<Lane> occluded_listed(const detail::SceneView& s, const RayPacket<Lane>& r, const uint32_t* list,
+inline MaskOf<Lane> listed_occluded(const detail::SceneView& s, const RayPacket<Lane>& r, const uint32_t* list,
                                     uint32_t count, int32_t skip) {
-  return occluded_any<Method>(s, r, [list](std::size_t k) { return std::size_t(list[k]); }, count, skip);
+  return brute_occluded<Method>(s, r, [list](std::size_t k) { return std::size_t(list[k]); }, count, skip);
 }
 
 }  // namespace raypack::RAYPACK_ISA
