@@ -1,6 +1,7 @@
 // The scalar lane helpers the kernels use instead of libm or xsimd where
-// those differ between paths (kernel/src/lanes.hpp): next_up must give
-// std::nextafter(v, +inf)'s bits, negate must flip the sign bit of zeros too.
+// those differ between paths (kernel/src/lanes.hpp, float_bits.hpp): next_up
+// and float_next_down must give std::nextafter's bits, negate must flip the
+// sign bit of zeros too.
 // (The batch forms are checked through the cross-ISA tests: a wrong one makes
 // the AVX2 or AVX-512 results differ from the scalar path's.)
 #include <gtest/gtest.h>
@@ -22,22 +23,33 @@ uint32_t bits(float f) {
   return b;
 }
 
-TEST(LaneHelpers, NextUpMatchesNextafter) {
+// step(v) must equal std::nextafter(v, towards) bit for bit on the special
+// values and on 100,000 random bit patterns; NaN stays NaN.
+void expect_step_matches_nextafter(float (*step)(float), float towards) {
   const float inf = std::numeric_limits<float>::infinity();
   const float special[] = {0.f, -0.f, 1.f, -1.f, -4.f, FLT_MAX, -FLT_MAX, inf, -inf, FLT_MIN, -FLT_MIN,
                            std::numeric_limits<float>::denorm_min(), -std::numeric_limits<float>::denorm_min(),
                            1e-40f, -1e-40f, 3.5f, -27.712812f};
-  for (float v : special)
-    EXPECT_EQ(bits(raypack::lane_helpers_test::next_up(v)), bits(std::nextafter(v, inf))) << v;
-  EXPECT_TRUE(std::isnan(raypack::lane_helpers_test::next_up(std::numeric_limits<float>::quiet_NaN())));
+  for (float v : special) EXPECT_EQ(bits(step(v)), bits(std::nextafter(v, towards))) << v;
+  EXPECT_TRUE(std::isnan(step(std::numeric_limits<float>::quiet_NaN())));
   uint32_t x = 12345u;
   for (int i = 0; i < 100000; ++i) {
     x = x * 1664525u + 1013904223u;
     float v;
     std::memcpy(&v, &x, sizeof v);
     if (std::isnan(v)) continue;
-    ASSERT_EQ(bits(raypack::lane_helpers_test::next_up(v)), bits(std::nextafter(v, inf))) << v;
+    ASSERT_EQ(bits(step(v)), bits(std::nextafter(v, towards))) << v;
   }
+}
+
+TEST(LaneHelpers, NextUpMatchesNextafter) {
+  expect_step_matches_nextafter([](float v) { return raypack::lane_helpers_test::next_up(v); },
+                                std::numeric_limits<float>::infinity());
+}
+
+// float_bits.hpp's step down (the BVH build's outward rounding of c - r).
+TEST(LaneHelpers, NextDownMatchesNextafter) {
+  expect_step_matches_nextafter(raypack::detail::float_next_down, -std::numeric_limits<float>::infinity());
 }
 
 TEST(LaneHelpers, NegateFlipsTheSignOfZero) {

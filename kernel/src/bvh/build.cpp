@@ -15,6 +15,7 @@
 
 #include <emmintrin.h>  // SSE2: part of the x86-64 baseline, no ISA flag needed
 
+#include "../float_bits.hpp"
 #include "bvh.hpp"
 #include "sah.hpp"
 #include "../workers.hpp"
@@ -437,18 +438,9 @@ void Builder::build_root(const Range& range) {
 }
 
 /// c - r and c + r rounded outward (one float step, enough after one
-/// rounding to nearest): the box holds the exact sphere. Finite inputs; the
-/// bit step is std::nextafter without its library call.
-float step(float v, bool towards_positive) {
-  if (v == 0.f) return towards_positive ? std::numeric_limits<float>::denorm_min() : -std::numeric_limits<float>::denorm_min();
-  uint32_t bits;
-  std::memcpy(&bits, &v, sizeof bits);
-  bits = (v > 0.f) == towards_positive ? bits + 1 : bits - 1;
-  std::memcpy(&v, &bits, sizeof v);
-  return v;
-}
-float down(float v) { return step(v, false); }
-float up(float v) { return step(v, true); }
+/// rounding to nearest): the box holds the exact sphere.
+float down(float v) { return float_next_down(v); }
+float up(float v) { return float_next_up(v); }
 
 }  // namespace
 
