@@ -20,6 +20,9 @@ add_library(raypack_accuracy STATIC accuracy/cases.cpp accuracy/measure.cpp accu
 target_include_directories(raypack_accuracy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/accuracy)
 target_link_libraries(raypack_accuracy PUBLIC raypack_tooling raypack_reference_quad
                       PRIVATE nlohmann_json::nlohmann_json)
+# measure.cpp takes the kernel's rounding bound from kernel/src/float_bits.hpp
+# (plain float code with internal linkage, safe in a baseline unit).
+target_include_directories(raypack_accuracy PRIVATE ${PROJECT_SOURCE_DIR}/kernel/src)
 # No FMA contraction: the harness replicates the kernel's float formulas bit for bit.
 target_compile_options(raypack_accuracy PRIVATE -Wall -Wextra -ffp-contract=off)
 

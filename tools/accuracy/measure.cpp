@@ -3,6 +3,8 @@
 // answer held against the quad reference.
 #include "measure.hpp"
 
+#include "float_bits.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -121,9 +123,8 @@ CaseReference reference_for(const AccuracyCase& c) {
 }
 
 void shadow_origin(const RefSphere& s, const float n[3], float out[3]) {
-  // gamma(n) = n·eps / (1 - n·eps), eps = 2^-24, rounded to float as the kernel does.
-  constexpr double eps = 1.0 / 16777216.0;
-  const float g5 = float(5 * eps / (1.0 - 5 * eps)), g3 = float(3 * eps / (1.0 - 3 * eps));
+  // The kernel's own rounding bound (occlusion_origin uses the same one).
+  const float g5 = detail::rounding_gamma(5), g3 = detail::rounding_gamma(3);
   float on[3], p[3], err[3];
   for (int i = 0; i < 3; ++i) {
     on[i] = n[i] * s.radius;

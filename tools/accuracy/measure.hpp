@@ -68,7 +68,10 @@ bool measure_case(const AccuracyCase& c, const CaseReference& ref, Method method
 /// The occlusion-ray origin raypack's renderer uses (kernel/src/shade.hpp,
 /// occlusion_origin), replicated operation for operation in float: the hit
 /// point reprojected onto the sphere as C + r·N, moved along N by pbrt-v4's
-/// rounding-error bound. The public API does not expose it.
+/// rounding-error bound (kernel/src/float_bits.hpp's rounding_gamma). The
+/// public API does not expose it, and occlusion_origin itself is per-ISA lane
+/// code (namespace RAYPACK_ISA, xsimd lanes, the shading headers), which a
+/// baseline tool unit must not instantiate.
 void shadow_origin(const RefSphere& s, const float n[3], float out[3]);
 
 }  // namespace raypack::accuracy
