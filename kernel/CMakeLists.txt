@@ -25,6 +25,7 @@ add_library(raypack ${RAYPACK_LIBRARY_TYPE}
   src/bvh/build.cpp
   src/shadow/grid.cpp
   src/render.cpp
+  src/shared_origin.cpp
   src/stream.cpp
   src/stream/chunks.cpp
   src/dispatch.cpp

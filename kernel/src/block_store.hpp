@@ -8,6 +8,7 @@
 #pragma once
 
 #include "camera_rays.hpp"
+#include "tile_rect.hpp"
 
 namespace raypack::RAYPACK_ISA {
 

@@ -13,7 +13,7 @@
 #include "accel.hpp"
 #include "methods/precise_rounding.hpp"
 #include "refine.hpp"
-#include "render_settings.hpp"
+#include "shared_origin.hpp"
 
 namespace raypack::RAYPACK_ISA {
 

@@ -8,7 +8,7 @@
 #pragma once
 
 #include "../packet.hpp"
-#include "../render_settings.hpp"
+#include "../shared_origin.hpp"
 #include "sphere_lanes.hpp"
 
 namespace raypack::RAYPACK_ISA {
