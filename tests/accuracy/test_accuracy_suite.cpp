@@ -7,10 +7,14 @@
 #include <string>
 
 #include "cases.hpp"
+#include "isa_paths.hpp"
 #include "measure.hpp"
 
-namespace raypack::accuracy {
+namespace raypack::testing {
 namespace {
+
+// The harness behind `raypack accuracy` (tools/accuracy).
+using namespace raypack::accuracy;
 
 constexpr std::size_t kRaysPerCase = 600;
 
@@ -56,7 +60,7 @@ std::size_t misclassified(const CaseResult& r) { return r.false_hits + r.false_m
 class AccuracyOnIsa : public ::testing::TestWithParam<Isa> {
  protected:
   void SetUp() override {
-    if (!isa_supported(GetParam())) GTEST_SKIP() << isa_name(GetParam()) << " is not supported on this CPU/OS";
+    RAYPACK_SKIP_IF_UNSUPPORTED(GetParam());
   }
 };
 
@@ -218,4 +222,4 @@ INSTANTIATE_TEST_SUITE_P(Isas, AccuracyOnIsa, ::testing::Values(Isa::Scalar, Isa
                          [](const ::testing::TestParamInfo<Isa>& info) { return std::string(isa_name(info.param)); });
 
 }  // namespace
-}  // namespace raypack::accuracy
+}  // namespace raypack::testing

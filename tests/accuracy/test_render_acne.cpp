@@ -6,9 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "isa_paths.hpp"
 #include "raypack/raypack.hpp"
+#include "render_image.hpp"
 
-namespace raypack {
+namespace raypack::testing {
 namespace {
 
 struct AcneScene {
@@ -37,19 +39,17 @@ std::vector<AcneScene> scenes() {
   };
 }
 
+// One thread, the given method and path, shadows on or off.
 std::vector<float> render_image(const Scene& scene, const Camera& cam, Method method, Isa isa, bool shadows) {
-  std::vector<float> rgb(std::size_t(cam.width) * cam.height * 3);
   RenderOptions options;
   options.isa = isa, options.method = method, options.shadows = shadows, options.threads = 1;
-  const Status s = render(scene, cam, options, rgb.data());
-  EXPECT_TRUE(s.ok()) << s.message;
-  return rgb;
+  return raypack::testing::render_image(scene, cam, options);
 }
 
 class RenderAcne : public ::testing::TestWithParam<Isa> {
  protected:
   void SetUp() override {
-    if (!isa_supported(GetParam())) GTEST_SKIP() << isa_name(GetParam()) << " is not supported on this CPU/OS";
+    RAYPACK_SKIP_IF_UNSUPPORTED(GetParam());
   }
 };
 
@@ -108,4 +108,4 @@ INSTANTIATE_TEST_SUITE_P(Isas, RenderAcne, ::testing::Values(Isa::Scalar, Isa::A
                          [](const ::testing::TestParamInfo<Isa>& info) { return std::string(isa_name(info.param)); });
 
 }  // namespace
-}  // namespace raypack
+}  // namespace raypack::testing

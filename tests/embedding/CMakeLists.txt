@@ -6,11 +6,11 @@ find_package(Threads REQUIRED)
 
 add_executable(raypack_embedding_tests
   c_api_fixtures.cpp
-  c_api_args_test.cpp
-  c_api_stream_test.cpp
-  c_api_equivalence_test.cpp
-  c_api_threads_test.cpp
-  c_api_options_test.cpp)
+  test_c_api_args.cpp
+  test_c_api_stream.cpp
+  test_c_api_equivalence.cpp
+  test_c_api_threads.cpp
+  test_c_api_options.cpp)
 target_link_libraries(raypack_embedding_tests PRIVATE raypack::raypack GTest::gtest_main Threads::Threads)
 target_compile_options(raypack_embedding_tests PRIVATE -Wall -Wextra)
 gtest_discover_tests(raypack_embedding_tests TEST_PREFIX "embedding." DISCOVERY_TIMEOUT 60)

@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace embedding_test {
+namespace raypack::testing {
 
 uint64_t Rng::next() {
   uint64_t z = (state += 0x9e3779b97f4a7c15ull);
@@ -260,4 +260,4 @@ const char* method_label(RPmethod method) {
   return "?";
 }
 
-}  // namespace embedding_test
+}  // namespace raypack::testing

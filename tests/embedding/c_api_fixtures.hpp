@@ -10,7 +10,7 @@
 #include "raypack/raypack.h"
 #include "raypack/raypack.hpp"
 
-namespace embedding_test {
+namespace raypack::testing {
 
 /// splitmix64, own copy: the tests share no code with the library or its tools.
 struct Rng {
@@ -80,4 +80,4 @@ inline constexpr RPmethod kAllMethods[] = {RP_METHOD_STABLE, RP_METHOD_NAIVE, RP
 const char* isa_label(RPisa isa);
 const char* method_label(RPmethod method);
 
-}  // namespace embedding_test
+}  // namespace raypack::testing

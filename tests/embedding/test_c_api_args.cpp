@@ -12,25 +12,25 @@
 
 #include "c_api_fixtures.hpp"
 
-namespace embedding_test {
+namespace raypack::testing {
 namespace {
 
 const float kNan = std::numeric_limits<float>::quiet_NaN();
 const float kInf = std::numeric_limits<float>::infinity();
 
 /// The status is `expected` and rp_last_error() contains every one of `parts`.
-testing::AssertionResult fails_with(RPstatus status, RPstatus expected, std::initializer_list<const char*> parts) {
+::testing::AssertionResult fails_with(RPstatus status, RPstatus expected, std::initializer_list<const char*> parts) {
   if (status != expected)
-    return testing::AssertionFailure() << "status " << int(status) << " (" << rp_status_message(status)
+    return ::testing::AssertionFailure() << "status " << int(status) << " (" << rp_status_message(status)
                                        << "), expected " << int(expected) << "; last error: " << rp_last_error();
   const std::string message = rp_last_error();
   for (const char* part : parts)
     if (message.find(part) == std::string::npos)
-      return testing::AssertionFailure() << "message '" << message << "' lacks '" << part << "'";
-  return testing::AssertionSuccess();
+      return ::testing::AssertionFailure() << "message '" << message << "' lacks '" << part << "'";
+  return ::testing::AssertionSuccess();
 }
 
-class CApiArgs : public testing::Test {
+class CApiArgs : public ::testing::Test {
  protected:
   void SetUp() override {
     spheres_ = random_spheres(5, 41);
@@ -299,4 +299,4 @@ TEST(CApiStatus, IsaQueries) {
 }
 
 }  // namespace
-}  // namespace embedding_test
+}  // namespace raypack::testing

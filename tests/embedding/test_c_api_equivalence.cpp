@@ -8,7 +8,7 @@
 
 #include "c_api_fixtures.hpp"
 
-namespace embedding_test {
+namespace raypack::testing {
 namespace {
 
 struct Case {
@@ -23,7 +23,7 @@ std::vector<Case> all_cases() {
   return cases;
 }
 
-class EquivalenceTest : public testing::TestWithParam<Case> {
+class EquivalenceTest : public ::testing::TestWithParam<Case> {
  protected:
   void SetUp() override {
     if (!rp_isa_supported(GetParam().isa)) GTEST_SKIP() << isa_label(GetParam().isa) << " not supported here";
@@ -99,11 +99,11 @@ TEST_P(EquivalenceTest, RenderEqualsTheCppApi) {
   }
 }
 
-std::string case_name(const testing::TestParamInfo<Case>& info) {
+std::string case_name(const ::testing::TestParamInfo<Case>& info) {
   return std::string(isa_label(info.param.isa)) + "_" + method_label(info.param.method);
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryIsaAndMethod, EquivalenceTest, testing::ValuesIn(all_cases()), case_name);
+INSTANTIATE_TEST_SUITE_P(EveryIsaAndMethod, EquivalenceTest, ::testing::ValuesIn(all_cases()), case_name);
 
 TEST(CApi, BestIsaAndSupportMatchTheCppApi) {
   EXPECT_EQ(int(rp_best_isa()), int(raypack::best_isa()));
@@ -114,4 +114,4 @@ TEST(CApi, BestIsaAndSupportMatchTheCppApi) {
 }
 
 }  // namespace
-}  // namespace embedding_test
+}  // namespace raypack::testing

@@ -12,17 +12,17 @@
 
 #include "c_api_fixtures.hpp"
 
-namespace embedding_test {
+namespace raypack::testing {
 namespace {
 
-testing::AssertionResult refused(RPstatus status, std::initializer_list<const char*> parts) {
+::testing::AssertionResult refused(RPstatus status, std::initializer_list<const char*> parts) {
   if (status != RP_ERROR_INVALID_ARGUMENT)
-    return testing::AssertionFailure() << "status " << int(status) << ", last error: " << rp_last_error();
+    return ::testing::AssertionFailure() << "status " << int(status) << ", last error: " << rp_last_error();
   const std::string message = rp_last_error();
   for (const char* part : parts)
     if (message.find(part) == std::string::npos)
-      return testing::AssertionFailure() << "message '" << message << "' lacks '" << part << "'";
-  return testing::AssertionSuccess();
+      return ::testing::AssertionFailure() << "message '" << message << "' lacks '" << part << "'";
+  return ::testing::AssertionSuccess();
 }
 
 uint32_t bits(float f) {
@@ -44,7 +44,7 @@ TEST(CApiOptions, InitSetsTheDocumentedDefaults) {
   rp_options_init(nullptr);  // ignored
 }
 
-class CApiOptionsArgs : public testing::Test {
+class CApiOptionsArgs : public ::testing::Test {
  protected:
   void SetUp() override {
     spheres_ = random_spheres(5, 41);
@@ -252,4 +252,4 @@ TEST(CApiOptionsThreads, TheOptionsCallsEqualTheOriginalCalls) {
 }
 
 }  // namespace
-}  // namespace embedding_test
+}  // namespace raypack::testing

@@ -11,7 +11,7 @@
 
 #include "c_api_fixtures.hpp"
 
-namespace embedding_test {
+namespace raypack::testing {
 namespace {
 
 struct StreamCase {
@@ -19,7 +19,7 @@ struct StreamCase {
   RPmethod method;
 };
 
-std::string case_name(const testing::TestParamInfo<StreamCase>& info) {
+std::string case_name(const ::testing::TestParamInfo<StreamCase>& info) {
   return std::string(isa_label(info.param.isa)) + "_" + method_label(info.param.method);
 }
 
@@ -30,7 +30,7 @@ std::vector<StreamCase> all_cases() {
   return cases;
 }
 
-class StreamTest : public testing::TestWithParam<StreamCase> {
+class StreamTest : public ::testing::TestWithParam<StreamCase> {
  protected:
   void SetUp() override {
     if (!rp_isa_supported(GetParam().isa)) GTEST_SKIP() << isa_label(GetParam().isa) << " not supported here";
@@ -173,7 +173,7 @@ TEST_P(StreamTest, NormalsAreOptional) {
   rp_scene_release(scene);
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryIsaAndMethod, StreamTest, testing::ValuesIn(all_cases()), case_name);
+INSTANTIATE_TEST_SUITE_P(EveryIsaAndMethod, StreamTest, ::testing::ValuesIn(all_cases()), case_name);
 
 }  // namespace
-}  // namespace embedding_test
+}  // namespace raypack::testing

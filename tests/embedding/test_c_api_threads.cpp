@@ -11,7 +11,7 @@
 
 #include "c_api_fixtures.hpp"
 
-namespace embedding_test {
+namespace raypack::testing {
 namespace {
 
 constexpr int kThreads = 4;
@@ -163,4 +163,4 @@ TEST(CApiThreads, LastErrorIsPerThread) {
 }
 
 }  // namespace
-}  // namespace embedding_test
+}  // namespace raypack::testing

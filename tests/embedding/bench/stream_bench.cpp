@@ -9,7 +9,7 @@
 
 #include "../c_api_fixtures.hpp"
 
-namespace embedding_test {
+namespace raypack::testing {
 namespace {
 
 constexpr uint32_t kWidth = 256, kHeight = 192;
@@ -135,6 +135,6 @@ BENCHMARK(BM_OccludedIncoherent)->Apply(sizes);
 BENCHMARK(BM_OccludedIncoherentOnePerCall)->Apply(sizes);
 
 }  // namespace
-}  // namespace embedding_test
+}  // namespace raypack::testing
 
 BENCHMARK_MAIN();
