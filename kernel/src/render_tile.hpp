@@ -9,6 +9,7 @@
 #include "accel.hpp"
 #include "block_store.hpp"
 #include "shade.hpp"
+#include "shadow/tile_casters.hpp"
 #include "bvh/tile_scene.hpp"
 #include "tile_cull.hpp"
 
@@ -50,16 +51,31 @@ inline void keep_cut(const detail::CameraFrame& cam, const detail::TileRect& til
   rgb[(std::size_t(tile.y0) * cam.width + tile.x0) * 3] = sum;
 }
 
+/// The occlusion test a tile's shading runs (shade_surface's `occluded`):
+/// over each light's casters when the tile has them (shadow/tile_casters.hpp),
+/// otherwise through the scene's own structure along the light.
+template <class Method>
+struct TileOcclusion {
+  const detail::SceneView& scene;
+  const TileCasters* casters;  // null: every sphere
+  template <class Lane>
+  MaskOf<Lane> operator()(std::size_t l, const RayPacket<Lane>& shadow, int32_t skip) const {
+    if (casters != nullptr) return occluded_listed<Method>(scene, shadow, casters->list(l), casters->count(l), skip);
+    const float dir[3] = {scene.light_x[l], scene.light_y[l], scene.light_z[l]};
+    return trace_occluded_along<Method>(scene, shadow, dir, skip);
+  }
+};
+
 /// A cut kernel's shading of a packet (Store is not cut): the render's own,
 /// or, cut after shading, the same without its occlusion rays. Returns the
 /// colours' sum.
 template <class Method, RenderStage kLast, class Lane>
 inline Lane cut_shade(const detail::SceneView& scene, const detail::RenderSettings& settings, const RayPacket<Lane>& ray,
-                      const Surface<Lane>& surface, const HitPacket<Lane>& hit, const TileCasters* casters,
-                      Lane& shadow_rays) {
+                      const Surface<Lane>& surface, const HitPacket<Lane>& hit,
+                      const TileOcclusion<Method>& occluded, Lane& shadow_rays) {
   detail::RenderSettings shading = settings;
   if constexpr (!runs(kLast, RenderStage::OcclusionRays)) shading.shadows = false;
-  const Vec3<Lane> color = shade_surface<Method>(scene, shading, ray, surface, hit, casters, shadow_rays);
+  const Vec3<Lane> color = shade_surface<Method>(scene, shading, ray, surface, hit, occluded, shadow_rays);
   return (color.x + color.y) + color.z;
 }
 
@@ -80,7 +96,8 @@ inline Lane cut_packet(const detail::SceneView& scene, const detail::RenderSetti
         sum = sum + (surface.origin.x + surface.origin.y) + surface.origin.z;
       return sum;
     } else {
-      return cut_shade<Method, kLast>(scene, settings, ray, surface, hit, nullptr, shadow_rays);
+      return cut_shade<Method, kLast>(scene, settings, ray, surface, hit, TileOcclusion<Method>{scene, nullptr},
+                                      shadow_rays);
     }
   }
 }
@@ -150,6 +167,7 @@ __attribute__((noinline)) void render_tile_casting(const detail::SceneView& scen
     keep_cut(cam, tile, float(culled ? casters.begin[scene.light_count] : 0u), rgb);
     return;
   }
+  const TileOcclusion<Method> occluded{scene, culled ? &casters : nullptr};
   double shadow_count = 0.0;
   std::size_t p = 0;
   for (uint32_t y = tile.y0; y < tile.y1; y += Block::kRows) {
@@ -157,13 +175,13 @@ __attribute__((noinline)) void render_tile_casting(const detail::SceneView& scen
       const RayPacket<Lane>& ray = rays[p];
       Lane packet_shadow_rays(0.f);
       if constexpr (!runs(kLast, RenderStage::Store)) {
-        cut_sum = cut_sum + cut_shade<Method, kLast>(scene, settings, ray, surfaces[p], hits[p],
-                                                     culled ? &casters : nullptr, packet_shadow_rays);
+        cut_sum = cut_sum + cut_shade<Method, kLast>(scene, settings, ray, surfaces[p], hits[p], occluded,
+                                                     packet_shadow_rays);
         shadow_count += reduce_add(packet_shadow_rays);
         continue;
       }
       const Vec3<Lane> color =
-          shade_surface<Method>(scene, settings, ray, surfaces[p], hits[p], culled ? &casters : nullptr, packet_shadow_rays);
+          shade_surface<Method>(scene, settings, ray, surfaces[p], hits[p], occluded, packet_shadow_rays);
       shadow_count += reduce_add(packet_shadow_rays);
       store_block(color, cam, tile, x, y, rgb);
     }

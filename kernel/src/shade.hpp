@@ -7,7 +7,6 @@
 #include "accel.hpp"
 #include "float_bits.hpp"
 #include "render_settings.hpp"
-#include "shadow/tile_casters.hpp"
 
 namespace raypack::RAYPACK_ISA {
 
@@ -72,13 +71,14 @@ inline MaskOf<Lane> lit_lanes(const detail::SceneView& s, const Surface<Lane>& s
 }
 
 /// Linear RGB of each lane from its surface, and the number of occlusion rays
-/// cast (in `shadow_rays`). `casters`: each light's spheres that can block
-/// these rays (a brute-force tile's, shadow/tile_casters.hpp), or null for
-/// every sphere.
-template <class Method, class Lane>
+/// cast (in `shadow_rays`). `occluded(l, shadow, skip)` gives the lanes of the
+/// occlusion rays `shadow` towards light l that a sphere other than `skip`
+/// (the packet's one sphere, or -1) blocks; the caller picks how it searches
+/// (render_tile.hpp: a tile's casters, or the scene's structure).
+template <class Method, class Lane, class Occluded>
 inline Vec3<Lane> shade_surface(const detail::SceneView& s, const detail::RenderSettings& settings,
                                 const RayPacket<Lane>& ray, const Surface<Lane>& surface, const HitPacket<Lane>& hit,
-                                const TileCasters* casters, Lane& shadow_rays) {
+                                const Occluded& occluded, Lane& shadow_rays) {
   const Vec3<Lane> background = {Lane(s.background[0]), Lane(s.background[1]), Lane(s.background[2])};
   const MaskOf<Lane> hit_mask = surface.hit_mask;
   if (!any(hit_mask)) return background;
@@ -105,12 +105,7 @@ inline Vec3<Lane> shade_surface(const detail::SceneView& s, const detail::Render
         const Lane inf(std::numeric_limits<float>::infinity());
         const RayPacket<Lane> shadow = {surface.origin, to_light, select(lit, Lane(0.f), inf), select(lit, inf, -inf)};
         shadow_rays = shadow_rays + select(lit, Lane(1.f), Lane(0.f));
-        if (casters != nullptr) {
-          lit = lit && lanes_not(occluded_listed<Method>(s, shadow, casters->list(l), casters->count(l), uniform_id));
-        } else {
-          const float dir[3] = {s.light_x[l], s.light_y[l], s.light_z[l]};
-          lit = lit && lanes_not(trace_occluded_along<Method>(s, shadow, dir, uniform_id));
-        }
+        lit = lit && lanes_not(occluded(l, shadow, uniform_id));
       }
       const Lane cos_lit = select(lit, cos_theta, Lane(0.f));
       irradiance = irradiance + Vec3<Lane>{Lane(s.radiance_r[l]), Lane(s.radiance_g[l]), Lane(s.radiance_b[l])} * cos_lit;
@@ -127,7 +122,11 @@ inline Vec3<Lane> shade_surface(const detail::SceneView& s, const detail::Render
 template <class Method, class Lane>
 inline Vec3<Lane> shade(const detail::SceneView& s, const detail::RenderSettings& settings,
                         const RayPacket<Lane>& ray, const HitPacket<Lane>& hit, Lane& shadow_rays) {
-  return shade_surface<Method>(s, settings, ray, surface_of<Method>(s, settings, ray, hit), hit, nullptr, shadow_rays);
+  const auto occluded = [&s](std::size_t l, const RayPacket<Lane>& shadow, int32_t skip) {
+    const float dir[3] = {s.light_x[l], s.light_y[l], s.light_z[l]};
+    return trace_occluded_along<Method>(s, shadow, dir, skip);
+  };
+  return shade_surface<Method>(s, settings, ray, surface_of<Method>(s, settings, ray, hit), hit, occluded, shadow_rays);
 }
 
 }  // namespace raypack::RAYPACK_ISA
