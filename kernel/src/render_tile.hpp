@@ -60,9 +60,9 @@ struct TileOcclusion {
   const TileCasters* casters;  // null: every sphere
   template <class Lane>
   MaskOf<Lane> operator()(std::size_t l, const RayPacket<Lane>& shadow, int32_t skip) const {
-    if (casters != nullptr) return occluded_listed<Method>(scene, shadow, casters->list(l), casters->count(l), skip);
+    if (casters != nullptr) return listed_occluded<Method>(scene, shadow, casters->list(l), casters->count(l), skip);
     const float dir[3] = {scene.light_x[l], scene.light_y[l], scene.light_z[l]};
-    return trace_occluded_along<Method>(scene, shadow, dir, skip);
+    return scene_parallel_occluded<Method>(scene, shadow, dir, skip);
   }
 };
 

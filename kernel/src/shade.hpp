@@ -124,7 +124,7 @@ inline Vec3<Lane> shade(const detail::SceneView& s, const detail::RenderSettings
                         const RayPacket<Lane>& ray, const HitPacket<Lane>& hit, Lane& shadow_rays) {
   const auto occluded = [&s](std::size_t l, const RayPacket<Lane>& shadow, int32_t skip) {
     const float dir[3] = {s.light_x[l], s.light_y[l], s.light_z[l]};
-    return trace_occluded_along<Method>(s, shadow, dir, skip);
+    return scene_parallel_occluded<Method>(s, shadow, dir, skip);
   };
   return shade_surface<Method>(s, settings, ray, surface_of<Method>(s, settings, ray, hit), hit, occluded, shadow_rays);
 }
