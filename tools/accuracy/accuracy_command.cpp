@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/arg_cursor.hpp"
 #include "cli/commands.hpp"
 #include "report.hpp"
 
@@ -71,24 +72,19 @@ int run_accuracy(const Args& args) {
   std::vector<accuracy::Directions> styles;
   std::string json_path;
   bool quiet = false, list = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&](std::string* out) {
-      if (i + 1 >= args.size()) return false;
-      *out = args[++i];
-      return true;
-    };
+  for (ArgCursor cursor(args); cursor.next();) {
+    const std::string& a = cursor.arg();
     std::string v;
     if (a == "--help" || a == "-h") {
       accuracy_usage(stdout);
       return kExitOk;
     } else if (a == "--rays") {
-      if (!value(&v) || !parse_count(v, 100000000ull, &rays) || rays == 0)
+      if (!cursor.value(&v) || !parse_count(v, 100000000ull, &rays) || rays == 0)
         return bad("--rays needs a whole number from 1 to 100000000, got '" + v + "'");
     } else if (a == "--seed") {
-      if (!value(&v) || !parse_count(v, ~0ull, &seed)) return bad("--seed needs a whole number, got '" + v + "'");
+      if (!cursor.value(&v) || !parse_count(v, ~0ull, &seed)) return bad("--seed needs a whole number, got '" + v + "'");
     } else if (a == "--method") {
-      if (!value(&v)) return bad("--method needs a value");
+      if (!cursor.value(&v)) return bad("--method needs a value");
       for (const std::string& name : split(v)) {
         Method m;
         if (name == "all") {
@@ -100,7 +96,7 @@ int run_accuracy(const Args& args) {
         }
       }
     } else if (a == "--isa") {
-      if (!value(&v)) return bad("--isa needs a value");
+      if (!cursor.value(&v)) return bad("--isa needs a value");
       for (const std::string& name : split(v)) {
         Isa isa;
         if (name == "all") {
@@ -114,10 +110,10 @@ int run_accuracy(const Args& args) {
         }
       }
     } else if (a == "--case") {
-      if (!value(&v) || v.empty()) return bad("--case needs a text");
+      if (!cursor.value(&v) || v.empty()) return bad("--case needs a text");
       filters.push_back(v);
     } else if (a == "--directions") {
-      if (!value(&v)) return bad("--directions needs a value");
+      if (!cursor.value(&v)) return bad("--directions needs a value");
       for (const std::string& name : split(v)) {
         bool known = false;
         for (accuracy::Directions d :
@@ -127,7 +123,7 @@ int run_accuracy(const Args& args) {
         if (!known) return bad("--directions: unknown style '" + name + "' (unit|given|scaled|all)");
       }
     } else if (a == "--json") {
-      if (!value(&v) || v.empty()) return bad("--json needs a file name");
+      if (!cursor.value(&v) || v.empty()) return bad("--json needs a file name");
       json_path = v;
     } else if (a == "--quiet") {
       quiet = true;

@@ -2,7 +2,6 @@
 // ISA, with SIMD over scalar per stage (tools/profile/stage_profile.hpp).
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -10,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../profile/stage_profile.hpp"
-#include "../scenes/scene_file.hpp"
+#include "render_args.hpp"
 #include "commands.hpp"
 #include "raypack/profile.hpp"
 
@@ -44,12 +43,6 @@ void profile_usage(FILE* out) {
 int bad(const std::string& message) {
   std::fprintf(stderr, "raypack profile: %s\n", message.c_str());
   return kExitBadInput;
-}
-
-bool parse_count(const std::string& s, unsigned long min, unsigned long max, unsigned long* out) {
-  if (s.empty() || s.size() > 10 || s.find_first_not_of("0123456789") != std::string::npos) return false;
-  *out = std::strtoul(s.c_str(), nullptr, 10);
-  return *out >= min && *out <= max;
 }
 
 /// "12.3x" or "-" when either side is too small to divide.
@@ -112,55 +105,29 @@ nlohmann::json stage_json(const StageCost& c, bool counters) {
 }  // namespace
 
 int run_profile(const Args& args) {
-  std::string scene_path, scene_name, json_path, isa_arg = "all";
-  unsigned long width = 0, height = 0, threads = 1, rounds = 15, seed = 1;
+  std::string json_path, isa_arg = "all", error;
+  unsigned long rounds = 15;
+  SceneChoice choice;
   RenderOptions options;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&](std::string* out) {
-      if (i + 1 >= args.size()) return false;
-      *out = args[++i];
-      return true;
-    };
-    std::string v;
+  options.threads = 1;
+  for (ArgCursor cursor(args); cursor.next();) {
+    const std::string& a = cursor.arg();
     if (a == "--help" || a == "-h") {
       profile_usage(stdout);
       return kExitOk;
-    } else if (a == "--scene") {
-      if (!value(&scene_name)) return bad("--scene needs a name");
     } else if (a == "--json") {
-      if (!value(&json_path) || json_path.empty()) return bad("--json needs a file name");
-    } else if (a == "--width" || a == "--height" || a == "--threads" || a == "--rounds" || a == "--seed") {
-      unsigned long* target = a == "--width" ? &width : a == "--height" ? &height : a == "--threads" ? &threads
-                              : a == "--rounds" ? &rounds : &seed;
-      const unsigned long max = a == "--threads" ? 1024 : a == "--rounds" ? 1000 : a == "--seed" ? 4294967295ul : 65536;
-      const unsigned long min = a == "--seed" || a == "--threads" ? 0 : 1;
-      if (!value(&v) || !parse_count(v, min, max, target))
-        return bad(a + " needs an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], got '" + v + "'");
+      if (!cursor.value(&json_path) || json_path.empty()) return bad("--json needs a file name");
+    } else if (a == "--rounds") {
+      if (!cursor.count(1, 1000, &rounds, &error)) return bad(error);
     } else if (a == "--isa") {
       Isa parsed;
-      if (!value(&isa_arg) || (isa_arg != "all" && !parse_isa(isa_arg, &parsed)))
+      if (!cursor.value(&isa_arg) || (isa_arg != "all" && !parse_isa(isa_arg, &parsed)))
         return bad("--isa must be all, scalar, avx2, avx512 or auto, got '" + isa_arg + "'");
-    } else if (a == "--method") {
-      if (!value(&v) || !parse_method(v, &options.method))
-        return bad("--method must be stable, naive, geometric or precise, got '" + v + "'");
-    } else if (a == "--shading") {
-      if (!value(&v) || (v != "lambert" && v != "facing")) return bad("--shading must be lambert or facing, got '" + v + "'");
-      options.shading = v == "facing" ? Shading::Facing : Shading::Lambert;
-    } else if (a == "--accel") {
-      if (!value(&v) || !parse_accel(v, &options.accel)) return bad("--accel must be brute, bvh or auto, got '" + v + "'");
-    } else if (a == "--no-shadows") {
-      options.shadows = false;
-    } else if (!a.empty() && a[0] == '-') {
-      return bad("unknown option '" + a + "' (see --help)");
-    } else if (scene_path.empty()) {
-      scene_path = a;
-    } else {
-      return bad("more than one scene file given ('" + scene_path + "', '" + a + "')");
+    } else if (!take_render_option(cursor, &choice, &options, &error)) {
+      return bad(error);
     }
   }
-  if (!scene_path.empty() && !scene_name.empty()) return bad("give a scene file or --scene, not both");
-  options.threads = unsigned(threads);
+  if (!scene_choice_clear(choice, &error)) return bad(error);
 
   std::vector<Isa> isas;
   if (isa_arg == "all") {
@@ -175,14 +142,7 @@ int run_profile(const Args& args) {
   }
 
   SceneDesc desc;
-  std::string error;
-  if (!scene_path.empty()) {
-    if (!load_scene_file(scene_path, &desc, &error)) return bad(error);
-  } else if (!builtin_scene(scene_name.empty() ? "default" : scene_name, seed, &desc)) {
-    return bad("unknown scene '" + scene_name + "' (built-in: " + builtin_scene_names() + ")");
-  }
-  if (width) desc.camera.width = uint32_t(width);
-  if (height) desc.camera.height = uint32_t(height);
+  if (!load_chosen_scene(choice, &desc, &error)) return bad(error);
   Scene scene;
   if (Status s = build_scene(desc, &scene); !s.ok()) return bad(s.message);
 
@@ -198,11 +158,11 @@ int run_profile(const Args& args) {
   }
 
   const StageProfile& first = profiles.front();
-  std::printf("profile: %s, %zu spheres, %zu lights, %ux%u, %s%s, %s, accel %s, %lu thread%s, median of %lu rounds\n",
+  std::printf("profile: %s, %zu spheres, %zu lights, %ux%u, %s%s, %s, accel %s, %u thread%s, median of %lu rounds\n",
               desc.name.c_str(), scene.sphere_count(), scene.light_count(), desc.camera.width, desc.camera.height,
               method_name(options.method), options.shadows ? "" : " (no shadows)",
-              options.shading == Shading::Facing ? "facing ratio" : "lambert", accel_name(options.accel), threads,
-              threads == 1 ? "" : "s", rounds);
+              options.shading == Shading::Facing ? "facing ratio" : "lambert", accel_name(options.accel), options.threads,
+              options.threads == 1 ? "" : "s", rounds);
   std::printf("  primary %llu rays, shadow %llu rays; TSC %.3f GHz (TSC/ray = ns/ray x that rate)\n",
               (unsigned long long)first.primary_rays, (unsigned long long)first.shadow_rays, first.tsc_ghz);
   if (first.counters)
@@ -223,7 +183,7 @@ int run_profile(const Args& args) {
     j["height"] = desc.camera.height;
     j["method"] = method_name(options.method);
     j["accel"] = accel_name(options.accel);
-    j["threads"] = threads;
+    j["threads"] = options.threads;
     j["rounds"] = rounds;
     j["tsc_ghz"] = first.tsc_ghz;
     j["counters"] = first.counters;

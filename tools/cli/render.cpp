@@ -1,14 +1,13 @@
 // `raypack render`: a JSON or built-in scene to PNG/PFM, with rays per second.
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <thread>
 #include <vector>
 
 #include <unistd.h>
 
 #include "../image/image_file.hpp"
-#include "../scenes/scene_file.hpp"
+#include "render_args.hpp"
 #include "commands.hpp"
 #include "raypack/raypack.hpp"
 
@@ -35,12 +34,6 @@ void render_usage(FILE* out) {
                builtin_scene_names());
 }
 
-bool parse_uint(const std::string& s, unsigned long max, unsigned long* out) {
-  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 10) return false;
-  *out = std::strtoul(s.c_str(), nullptr, 10);
-  return *out <= max;
-}
-
 int bad(const std::string& message) {
   std::fprintf(stderr, "raypack render: %s\n", message.c_str());
   return kExitBadInput;
@@ -49,68 +42,36 @@ int bad(const std::string& message) {
 }  // namespace
 
 int run_render(const Args& args) {
-  std::string scene_path, scene_name, output;
+  std::string output, error;
   bool no_output = false;
-  unsigned long width = 0, height = 0, threads = 0, repeat = 1, seed = 1;
+  unsigned long repeat = 1;
+  SceneChoice choice;
   RenderOptions options;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&](std::string* out) {
-      if (i + 1 >= args.size()) return false;
-      *out = args[++i];
-      return true;
-    };
+  for (ArgCursor cursor(args); cursor.next();) {
+    const std::string& a = cursor.arg();
     std::string v;
     if (a == "--help" || a == "-h") {
       render_usage(stdout);
       return kExitOk;
     } else if (a == "-o" || a == "--output") {
-      if (!value(&output)) return bad(a + " needs a file name");
+      if (!cursor.value(&output)) return bad(a + " needs a file name");
     } else if (a == "--no-output") {
       no_output = true;
-    } else if (a == "--scene") {
-      if (!value(&scene_name)) return bad("--scene needs a name");
-    } else if (a == "--width" || a == "--height" || a == "--threads" || a == "--repeat" || a == "--seed") {
-      unsigned long* target = a == "--width" ? &width : a == "--height" ? &height : a == "--threads" ? &threads
-                              : a == "--repeat" ? &repeat : &seed;
-      const unsigned long max = a == "--threads" ? 1024 : a == "--repeat" ? 1000 : a == "--seed" ? 4294967295ul : 65536;
-      const unsigned long min = a == "--threads" || a == "--seed" ? 0 : 1;
-      if (!value(&v) || !parse_uint(v, max, target) || *target < min)
-        return bad(a + " needs an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], got '" + v + "'");
+    } else if (a == "--repeat") {
+      if (!cursor.count(1, 1000, &repeat, &error)) return bad(error);
     } else if (a == "--isa") {
-      if (!value(&v) || !parse_isa(v, &options.isa)) return bad("--isa must be scalar, avx2, avx512 or auto, got '" + v + "'");
-    } else if (a == "--method") {
-      if (!value(&v) || !parse_method(v, &options.method))
-        return bad("--method must be stable, naive, geometric or precise, got '" + v + "'");
-    } else if (a == "--shading") {
-      if (!value(&v) || (v != "lambert" && v != "facing")) return bad("--shading must be lambert or facing, got '" + v + "'");
-      options.shading = v == "facing" ? Shading::Facing : Shading::Lambert;
-    } else if (a == "--accel") {
-      if (!value(&v) || !parse_accel(v, &options.accel)) return bad("--accel must be brute, bvh or auto, got '" + v + "'");
-    } else if (a == "--no-shadows") {
-      options.shadows = false;
-    } else if (!a.empty() && a[0] == '-') {
-      return bad("unknown option '" + a + "' (see --help)");
-    } else if (scene_path.empty()) {
-      scene_path = a;
-    } else {
-      return bad("more than one scene file given ('" + scene_path + "', '" + a + "')");
+      if (!cursor.value(&v) || !parse_isa(v, &options.isa))
+        return bad("--isa must be scalar, avx2, avx512 or auto, got '" + v + "'");
+    } else if (!take_render_option(cursor, &choice, &options, &error)) {
+      return bad(error);
     }
   }
-  if (!scene_path.empty() && !scene_name.empty()) return bad("give a scene file or --scene, not both");
+  if (!scene_choice_clear(choice, &error)) return bad(error);
   if (output.empty() && !no_output) return bad("no output file: give -o OUT.png (or --no-output)");
   if (!output.empty() && !supported_image_path(output)) return bad(output + ": unknown image type (use .png or .pfm)");
-  options.threads = unsigned(threads);
 
   SceneDesc desc;
-  std::string error;
-  if (!scene_path.empty()) {
-    if (!load_scene_file(scene_path, &desc, &error)) return bad(error);
-  } else if (!builtin_scene(scene_name.empty() ? "default" : scene_name, seed, &desc)) {
-    return bad("unknown scene '" + scene_name + "' (built-in: " + builtin_scene_names() + ")");
-  }
-  if (width) desc.camera.width = uint32_t(width);
-  if (height) desc.camera.height = uint32_t(height);
+  if (!load_chosen_scene(choice, &desc, &error)) return bad(error);
 
   Scene scene;
   if (Status s = build_scene(desc, &scene); !s.ok()) return bad(s.message);
