@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "scene_desc.hpp"
+#include "scene_parts.hpp"
 #include "zoo_scenes.hpp"
 
 namespace raypack::tools {
@@ -16,36 +17,6 @@ Status build_scene(const SceneDesc& desc, Scene* scene) {
     return st;
   return scene->commit();
 }
-
-namespace {
-
-Camera make_camera(float px, float py, float pz, float tx, float ty, float tz, float vfov) {
-  Camera c;
-  c.pos[0] = px, c.pos[1] = py, c.pos[2] = pz;
-  c.look_at[0] = tx, c.look_at[1] = ty, c.look_at[2] = tz;
-  c.vfov_deg = vfov;
-  c.width = 1024;
-  c.height = 768;
-  return c;
-}
-
-Sphere make_sphere(float x, float y, float z, float r, float ar = kDefaultAlbedo,
-                   float ag = kDefaultAlbedo, float ab = kDefaultAlbedo) {
-  Sphere s;
-  s.center[0] = x, s.center[1] = y, s.center[2] = z;
-  s.radius = r;
-  s.albedo[0] = ar, s.albedo[1] = ag, s.albedo[2] = ab;
-  return s;
-}
-
-DistantLight make_light(float dx, float dy, float dz, float intensity) {
-  DistantLight l;
-  l.direction[0] = dx, l.direction[1] = dy, l.direction[2] = dz;
-  l.intensity = intensity;
-  return l;
-}
-
-}  // namespace
 
 SceneDesc default_scene() {
   SceneDesc d;

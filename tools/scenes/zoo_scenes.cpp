@@ -5,34 +5,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "scene_parts.hpp"
 #include "zoo_scenes.hpp"
 
 namespace raypack::tools {
 namespace {
 
+/// A sphere with a random albedo, its channels drawn in order.
 Sphere sphere_at(float x, float y, float z, float r, SplitMix64& rng) {
-  Sphere s;
-  s.center[0] = x, s.center[1] = y, s.center[2] = z;
-  s.radius = r;
-  s.albedo[0] = rng.uniform(0.05f, 0.9f), s.albedo[1] = rng.uniform(0.05f, 0.9f), s.albedo[2] = rng.uniform(0.05f, 0.9f);
-  return s;
-}
-
-Camera camera_at(float px, float py, float pz, float tx, float ty, float tz, float vfov, uint32_t w = 1024,
-                 uint32_t h = 768) {
-  Camera c;
-  c.pos[0] = px, c.pos[1] = py, c.pos[2] = pz;
-  c.look_at[0] = tx, c.look_at[1] = ty, c.look_at[2] = tz;
-  c.vfov_deg = vfov;
-  c.width = w, c.height = h;
-  return c;
-}
-
-DistantLight light_along(float dx, float dy, float dz, float intensity) {
-  DistantLight l;
-  l.direction[0] = dx, l.direction[1] = dy, l.direction[2] = dz;
-  l.intensity = intensity;
-  return l;
+  const float ar = rng.uniform(0.05f, 0.9f), ag = rng.uniform(0.05f, 0.9f), ab = rng.uniform(0.05f, 0.9f);
+  return make_sphere(x, y, z, r, ar, ag, ab);
 }
 
 std::size_t side_for(std::size_t count) {
@@ -55,11 +37,7 @@ SceneDesc rtiow_scene(std::size_t count, uint64_t seed, bool ground) {
   SplitMix64 rng{seed};
   d.spheres.reserve(side * side + 4);
   if (ground) {
-    Sphere g;
-    g.center[0] = 0.f, g.center[1] = -1000.f, g.center[2] = 0.f;
-    g.radius = 1000.f;
-    g.albedo[0] = g.albedo[1] = g.albedo[2] = 0.5f;
-    d.spheres.push_back(g);
+    d.spheres.push_back(make_sphere(0.f, -1000.f, 0.f, 1000.f, 0.5f, 0.5f, 0.5f));
   }
   // Ray Tracing in One Weekend's final scene: radius 0.2 on a jittered unit
   // grid at height 0.2, three spheres of radius 1 in the middle.
@@ -70,8 +48,8 @@ SceneDesc rtiow_scene(std::size_t count, uint64_t seed, bool ground) {
       d.spheres.push_back(sphere_at(x, 0.2f, z, 0.2f, rng));
     }
   for (float x : {0.f, -4.f, 4.f}) d.spheres.push_back(sphere_at(x, 1.f, 0.f, 1.f, rng));
-  d.lights = {light_along(-0.3f, -1.f, -0.4f, 6.f)};
-  d.camera = camera_at(13.f, 2.f, 3.f, 0.f, 0.f, 0.f, 20.f, 1200, 675);
+  d.lights = {make_light(-0.3f, -1.f, -0.4f, 6.f)};
+  d.camera = make_camera(13.f, 2.f, 3.f, 0.f, 0.f, 0.f, 20.f, 1200, 675);
   return d;
 }
 
@@ -81,11 +59,7 @@ SceneDesc planet_scene(std::size_t count, uint64_t seed) {
   SplitMix64 rng{seed};
   // A sphere of the Earth's radius; the camera stands 1.7 above its top.
   constexpr float kPlanet = 6.371e6f;
-  Sphere g;
-  g.center[0] = 0.f, g.center[1] = -kPlanet, g.center[2] = 0.f;
-  g.radius = kPlanet;
-  g.albedo[0] = 0.3f, g.albedo[1] = 0.5f, g.albedo[2] = 0.2f;
-  d.spheres.push_back(g);
+  d.spheres.push_back(make_sphere(0.f, -kPlanet, 0.f, kPlanet, 0.3f, 0.5f, 0.2f));
   // Small spheres resting on it, on a patch ahead of the camera whose side
   // grows with the count (about four square units each).
   const float patch = 2.f * std::sqrt(float(std::max<std::size_t>(count, 1)));
@@ -95,8 +69,8 @@ SceneDesc planet_scene(std::size_t count, uint64_t seed) {
     const float drop = (x * x + z * z) / (2.f * kPlanet);  // the surface falls away
     d.spheres.push_back(sphere_at(x, r - drop, z, r, rng));
   }
-  d.lights = {light_along(0.4f, -1.f, 0.6f, 6.f)};
-  d.camera = camera_at(0.f, 1.7f, 0.f, 0.f, 0.5f, 20.f, 50.f);
+  d.lights = {make_light(0.4f, -1.f, 0.6f, 6.f)};
+  d.camera = make_camera(0.f, 1.7f, 0.f, 0.f, 0.5f, 20.f, 50.f);
   return d;
 }
 
@@ -118,8 +92,8 @@ SceneDesc clusters_scene(std::size_t count, uint64_t seed) {
     const float at = kBall * std::cbrt(rng.uniform());
     d.spheres.push_back(sphere_at(cx + dir[0] * at, cy + dir[1] * at, dir[2] * at, r, rng));
   }
-  d.lights = {light_along(-1.f, -1.f, -1.f, 6.f)};
-  d.camera = camera_at(20.f, 15.f, 380.f, 0.f, 0.f, 0.f, 50.f);
+  d.lights = {make_light(-1.f, -1.f, -1.f, 6.f)};
+  d.camera = make_camera(20.f, 15.f, 380.f, 0.f, 0.f, 0.f, 50.f);
   return d;
 }
 
@@ -130,8 +104,8 @@ SceneDesc line_scene(std::size_t count, uint64_t seed) {
   // Spheres one unit apart along x, seen from beside its start.
   for (std::size_t i = 0; i < count; ++i)
     d.spheres.push_back(sphere_at(float(i), rng.uniform(-0.1f, 0.1f), rng.uniform(-0.1f, 0.1f), rng.uniform(0.3f, 0.5f), rng));
-  d.lights = {light_along(0.3f, -1.f, -0.5f, 6.f)};
-  d.camera = camera_at(-4.f, 2.f, 6.f, 12.f, 0.f, 0.f, 50.f);
+  d.lights = {make_light(0.3f, -1.f, -0.5f, 6.f)};
+  d.camera = make_camera(-4.f, 2.f, 6.f, 12.f, 0.f, 0.f, 50.f);
   return d;
 }
 
@@ -147,8 +121,8 @@ SceneDesc overlap_scene(std::size_t count, uint64_t seed) {
   for (std::size_t i = 4; i < count; ++i)
     d.spheres.push_back(sphere_at(rng.uniform(-6.f, 6.f), rng.uniform(-6.f, 6.f), rng.uniform(-6.f, 6.f),
                                   r * rng.uniform(0.5f, 1.f), rng));
-  d.lights = {light_along(-1.f, -1.f, -0.5f, 6.f)};
-  d.camera = camera_at(0.f, 2.f, 17.f, 0.f, 0.f, 0.f, 50.f);
+  d.lights = {make_light(-1.f, -1.f, -0.5f, 6.f)};
+  d.camera = make_camera(0.f, 2.f, 17.f, 0.f, 0.f, 0.f, 50.f);
   return d;
 }
 
@@ -165,8 +139,8 @@ SceneDesc radii_scene(std::size_t count, uint64_t seed) {
     const float len = std::sqrt(x * x + y * y + 1.f);
     d.spheres.push_back(sphere_at(x / len * dist, y / len * dist, -dist / len, r, rng));
   }
-  d.lights = {light_along(-0.5f, -1.f, -0.8f, 6.f)};
-  d.camera = camera_at(0.f, 0.f, 0.f, 0.f, 0.f, -1.f, 60.f);
+  d.lights = {make_light(-0.5f, -1.f, -0.8f, 6.f)};
+  d.camera = make_camera(0.f, 0.f, 0.f, 0.f, 0.f, -1.f, 60.f);
   return d;
 }
 
