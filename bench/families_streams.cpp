@@ -156,31 +156,45 @@ void report_rays(benchmark::State& state, std::size_t n) {
   state.counters["rays"] = double(n);
 }
 
+/// One run's answers over a stream: hits (nearest-hit kinds) or flags (Ao).
+struct StreamAnswers {
+  explicit StreamAnswers(std::size_t n) : t(n), sphere(n), flags(n) {}
+  std::vector<float> t;
+  std::vector<int32_t> sphere;
+  std::vector<uint8_t> flags;
+};
+
+/// Checks one `run` against the set's reference flags (for nearest-hit kinds a
+/// hit is the flag), then times `run`.
+template <class Run>
+void check_then_time(benchmark::State& state, const std::string& key, const BenchScene& s, const StreamSet& set,
+                     Kind kind, StreamAnswers& out, const Run& run) {
+  const std::size_t n = out.flags.size();
+  const CheckResult& verdict = checked(key, [&] {
+    if (Status st = run(); !st.ok()) return CheckResult{false, st.message};
+    if (kind != Kind::Ao)
+      for (std::size_t i = 0; i < n; ++i) out.flags[i] = out.sphere[i] >= 0;
+    return compare_flags(set.reference[int(kind)], out.flags);
+  });
+  if (!require(state, verdict)) return;
+  for (auto _ : state) run();
+  report_rays(state, n);
+  label_reference(state, s.reference_accel);
+}
+
 void bm_raypack_stream(benchmark::State& state, std::string scene_name, Kind kind, Isa isa, unsigned threads,
                        std::string key) {
   BenchScene& s = bench_scene(scene_name);
   const StreamSet& set = stream_set(scene_name);
   const RayArrays& rays = set.rays[int(kind)];
   const std::size_t n = rays.size();
-  std::vector<float> t(n);
-  std::vector<int32_t> sphere(n);
-  std::vector<uint8_t> flags(n);
+  StreamAnswers out(n);
   Options options;
   options.isa = isa, options.threads = threads;
-  auto run = [&] {
-    return kind == Kind::Ao ? occluded(s.scene, options, n, rays.stream(), flags.data())
-                            : intersect(s.scene, options, n, rays.stream(), {t.data(), sphere.data()});
-  };
-  const CheckResult& verdict = checked(key, [&] {
-    if (Status st = run(); !st.ok()) return CheckResult{false, st.message};
-    if (kind != Kind::Ao)
-      for (std::size_t i = 0; i < n; ++i) flags[i] = sphere[i] >= 0;
-    return compare_flags(set.reference[int(kind)], flags);
+  check_then_time(state, key, s, set, kind, out, [&] {
+    return kind == Kind::Ao ? occluded(s.scene, options, n, rays.stream(), out.flags.data())
+                            : intersect(s.scene, options, n, rays.stream(), {out.t.data(), out.sphere.data()});
   });
-  if (!require(state, verdict)) return;
-  for (auto _ : state) run();
-  report_rays(state, n);
-  label_reference(state, s.reference_accel);
 }
 
 #ifdef RAYPACK_BENCH_HAVE_EMBREE
@@ -200,28 +214,17 @@ void bm_embree_stream(benchmark::State& state, std::string scene_name, Kind kind
   const embree::EmbreeScene& e = embree_scene(scene_name, threads);
   const RayArrays& rays = set.rays[int(kind)];
   const std::size_t n = rays.size();
-  std::vector<float> t(n);
-  std::vector<int32_t> sphere(n);
-  std::vector<uint8_t> flags(n);
-  auto run = [&] {
+  StreamAnswers out(n);
+  check_then_time(state, key, s, set, kind, out, [&] {
     parallel_chunks(n, 4096, threads, [&](std::size_t b, std::size_t end) {
       if (kind == Kind::Ao) {
-        e.occluded(api, rays, b, end, flags.data());
+        e.occluded(api, rays, b, end, out.flags.data());
       } else {
-        e.intersect(api, rays, b, end, t.data(), sphere.data(), kind == Kind::Camera);
+        e.intersect(api, rays, b, end, out.t.data(), out.sphere.data(), kind == Kind::Camera);
       }
     });
-  };
-  const CheckResult& verdict = checked(key, [&] {
-    run();
-    if (kind != Kind::Ao)
-      for (std::size_t i = 0; i < n; ++i) flags[i] = sphere[i] >= 0;
-    return compare_flags(set.reference[int(kind)], flags);
+    return Status{};
   });
-  if (!require(state, verdict)) return;
-  for (auto _ : state) run();
-  report_rays(state, n);
-  label_reference(state, s.reference_accel);
 }
 #endif
 
