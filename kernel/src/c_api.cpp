@@ -154,6 +154,18 @@ RPstatus check_committed(const char* call, RPscene scene) {
   return RP_OK;
 }
 
+/// The frame of the *_with calls: under guarded(), `body(options)` runs once
+/// the options are valid and the scene is committed.
+template <class Body>
+RPstatus guarded_with(const char* call, RPscene scene, const RPoptions* options, Body&& body) noexcept {
+  return guarded(call, [&] {
+    raypack::Options o;
+    if (RPstatus s = options_of(call, options, &o); s != RP_OK) return s;
+    if (RPstatus s = check_committed(call, scene); s != RP_OK) return s;
+    return body(o);
+  });
+}
+
 raypack::Camera camera_of(const RPcamera& camera) {
   raypack::Camera cam;
   for (int k = 0; k < 3; ++k)
@@ -291,10 +303,7 @@ void rp_options_init(RPoptions* options) {
 RPstatus rp_intersect_with(RPscene scene, const RPoptions* options, size_t count, const RPrays* rays,
                            RPhits* hits) {
   constexpr const char* kCall = "rp_intersect_with";
-  return guarded(kCall, [&] {
-    raypack::Options o;
-    if (RPstatus s = options_of(kCall, options, &o); s != RP_OK) return s;
-    if (RPstatus s = check_committed(kCall, scene); s != RP_OK) return s;
+  return guarded_with(kCall, scene, options, [&](const raypack::Options& o) {
     if (rays == nullptr) return null_argument(kCall, "rays");
     if (hits == nullptr) return null_argument(kCall, "hits");
     const raypack::HitStream out{hits->t, hits->sphere, hits->ng_x, hits->ng_y, hits->ng_z};
@@ -306,10 +315,7 @@ RPstatus rp_intersect_with(RPscene scene, const RPoptions* options, size_t count
 RPstatus rp_occluded_with(RPscene scene, const RPoptions* options, size_t count, const RPrays* rays,
                           uint8_t* occluded) {
   constexpr const char* kCall = "rp_occluded_with";
-  return guarded(kCall, [&] {
-    raypack::Options o;
-    if (RPstatus s = options_of(kCall, options, &o); s != RP_OK) return s;
-    if (RPstatus s = check_committed(kCall, scene); s != RP_OK) return s;
+  return guarded_with(kCall, scene, options, [&](const raypack::Options& o) {
     if (rays == nullptr) return null_argument(kCall, "rays");
     return report(raypack::occluded(scene->scene, o, count, stream_of(*rays), occluded), kCall, "occluded",
                   RP_ERROR_NOT_COMMITTED);
@@ -318,10 +324,7 @@ RPstatus rp_occluded_with(RPscene scene, const RPoptions* options, size_t count,
 
 RPstatus rp_render_with(RPscene scene, const RPcamera* camera, const RPoptions* options, float* rgb) {
   constexpr const char* kCall = "rp_render_with";
-  return guarded(kCall, [&] {
-    raypack::Options o;
-    if (RPstatus s = options_of(kCall, options, &o); s != RP_OK) return s;
-    if (RPstatus s = check_committed(kCall, scene); s != RP_OK) return s;
+  return guarded_with(kCall, scene, options, [&](const raypack::Options& o) {
     if (camera == nullptr) return null_argument(kCall, "camera");
     return report(raypack::render(scene->scene, camera_of(*camera), o, rgb), kCall, "render",
                   RP_ERROR_NOT_COMMITTED);
