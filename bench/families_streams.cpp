@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "bench_scenes.hpp"
+#include "scenes/scene_desc.hpp"
 #include "families.hpp"
 #include "suite.hpp"
 #ifdef RAYPACK_BENCH_HAVE_EMBREE
@@ -40,16 +41,8 @@ const char* family_of(Kind k) {
 /// scenes fill [-2, 2]^3).
 constexpr float kAoLength = 2.f;
 
-/// splitmix64: the rays depend on nothing but the scene.
-struct Random {
-  uint64_t state;
-  float uniform() {
-    uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return float((z ^ (z >> 31)) >> 40) * (1.f / 16777216.f);
-  }
-};
+/// The rays depend on nothing but the scene: the scenes' own generator.
+using Random = tools::SplitMix64;
 
 void push(RayArrays& r, const double o[3], const double d[3], float tfar) {
   r.org_x.push_back(float(o[0])), r.org_y.push_back(float(o[1])), r.org_z.push_back(float(o[2]));
