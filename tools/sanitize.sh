@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Sanitizer build: the library, the command and the whole test suite with
-# AddressSanitizer + UndefinedBehaviorSanitizer (g++), run by ctest; any report fails.
+# AddressSanitizer + UndefinedBehaviorSanitizer (clang++), run by ctest; any
+# report fails. clang, not g++: g++ takes five to seven times as long to
+# compile the ISA units with the sanitizers on, which put CI past its budget.
 #
 #   tools/sanitize.sh              build in build-sanitize/ and run the suite
 #   SANITIZE_BUILD_DIR=DIR tools/sanitize.sh
@@ -11,6 +13,9 @@
 # The qemu tests are left out: they run emulated binaries (the sanitizer
 # runtime under qemu-user is slow and its shadow-memory mappings are not what
 # the emulator expects); they are covered by the normal build.
+# So are embedding.install_and_consume and embedding.add_subdirectory: they
+# check how another project's build wires raypack in, by building the library
+# once more, and run no kernel code the rest of the suite does not.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -20,16 +25,20 @@ jobs=${SANITIZE_JOBS:-2}
 # -fno-sanitize-recover: every UBSan check aborts at once, not only with the
 # runtime option below, so no report can scroll past unnoticed.
 # float-cast-overflow: a float -> int conversion out of range (or of NaN) is
-# undefined; g++ leaves it out of "undefined" (clang includes it). Not
-# float-divide-by-zero: the kernels rely on IEEE infinities on purpose.
+# undefined; named explicitly so that the flags mean the same under g++
+# (which leaves it out of "undefined"). Not float-divide-by-zero: the kernels
+# rely on IEEE infinities on purpose.
 flags="-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer"
+# -fsanitize-link-c++-runtime -lstdc++: the C programs (the C API's
+# consumers) link a C++ library built with UBSan's C++ checks, whose runtime
+# (and the libstdc++ it calls) clang would otherwise link into C++ programs only.
+link="-fsanitize=address,undefined,float-cast-overflow -fsanitize-link-c++-runtime -lstdc++"
 cmake -S "$root" -B "$build" \
-  -DCMAKE_CXX_COMPILER=g++ -DCMAKE_C_COMPILER=gcc \
+  -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DRAYPACK_BUILD_BENCH=OFF -DRAYPACK_BUILD_PYTHON=OFF -DRAYPACK_ISA_OPT=-O1 \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" \
-  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined,float-cast-overflow" \
-  -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined,float-cast-overflow"
+  -DCMAKE_EXE_LINKER_FLAGS="$link" -DCMAKE_SHARED_LINKER_FLAGS="$link"
 cmake --build "$build" -j"$jobs"
 
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
@@ -38,9 +47,9 @@ export UBSAN_OPTIONS="halt_on_error=1:abort_on_error=1:print_stacktrace=1"
 # The qemu tests carry the ctest label "qemu" where the suite sets it;
 # otherwise they are recognised by name.
 if ctest --test-dir "$build" --print-labels 2>/dev/null | grep -qx '  qemu'; then
-  exclude=(-LE qemu)
+  exclude=(-LE qemu -E '^embedding\.(install_and_consume|add_subdirectory)$')
 else
-  exclude=(-E qemu)
+  exclude=(-E 'qemu|^embedding\.(install_and_consume|add_subdirectory)$')
 fi
 ctest --test-dir "$build" --output-on-failure -j"$jobs" "${exclude[@]}"
 

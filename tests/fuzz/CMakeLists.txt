@@ -38,11 +38,12 @@ function(raypack_fuzz_target name entry)
 endfunction()
 
 # The JSON scene loader, compiled here from its sources (with the built-in
-# scenes' build_scene).
+# and zoo scenes' build_scene).
 raypack_fuzz_target(scene_file scene_file_one_input
   scene_file_target.cpp
   ${RAYPACK_ROOT}/tools/scenes/scene_file.cpp
-  ${RAYPACK_ROOT}/tools/scenes/builtin_scenes.cpp)
+  ${RAYPACK_ROOT}/tools/scenes/builtin_scenes.cpp
+  ${RAYPACK_ROOT}/tools/scenes/zoo_scenes.cpp)
 target_link_libraries(fuzz_scene_file PRIVATE nlohmann_json::nlohmann_json)
 
 raypack_fuzz_target(c_api c_api_one_input c_api_target.cpp)

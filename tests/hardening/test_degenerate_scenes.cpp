@@ -183,8 +183,17 @@ bool limit_address_space(rlim_t bytes) {
   std::_Exit(0);
 }
 
-TEST(DegenerateScene, OutOfMemoryIsAStatusAndTheSceneStaysUsable) {
+// g++ says it builds with AddressSanitizer by a macro, clang by a feature test.
 #if defined(__SANITIZE_ADDRESS__)
+#define RAYPACK_TEST_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define RAYPACK_TEST_UNDER_ASAN 1
+#endif
+#endif
+
+TEST(DegenerateScene, OutOfMemoryIsAStatusAndTheSceneStaysUsable) {
+#if defined(RAYPACK_TEST_UNDER_ASAN)
   GTEST_SKIP() << "AddressSanitizer maps its shadow memory up front and aborts when an address-space "
                   "limit refuses more; the limit would test ASan, not raypack";
 #else

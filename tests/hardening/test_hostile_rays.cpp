@@ -214,5 +214,34 @@ TEST_P(HostileRayTest, DefinedOnEveryPathOrRejected) {
 INSTANTIATE_TEST_SUITE_P(Methods, HostileRayTest, ::testing::ValuesIn(kMethods),
                          [](const ::testing::TestParamInfo<Method>& p) { return std::string(method_name(p.param)); });
 
+TEST(HostileRays, GrazingRayFromAHairInsideAFarSphereLeavesItAtTheRightT) {
+  // Found by fuzzing: the centre's x is 1.3e-19, so o - c = 100 - 1.3e-19
+  // rounds to 100 even in double and the double roots are 0 / 0 (f·d = 0,
+  // |f|² - r² = 0); the quad sign tests rightly take the far root, about
+  // 1e-8 along, which precise must then give correctly rounded, not NaN.
+  const std::vector<RefSphere> spheres = {sphere(0x1.363636p-63f, 100, 100, 100)};
+  Scene scene;
+  build_scene(spheres, &scene);
+  Rays rays;
+  rays.add(ray(100, 100, 100, 0, 0, 0.5f, 0x1p-149f, 100));
+  const reference::RefNearest ref = reference::ref_nearest(rays.at(0), spheres.data(), spheres.size());
+  ASSERT_EQ(ref.sphere, 0);
+  ASSERT_GT(ref.t, 1e-8);
+  for (Method method : kMethods) {
+    SCOPED_TRACE(method_name(method));
+    const Traced scalar = trace_both_accels(scene, Isa::Scalar, method, rays);
+    for (Isa isa : supported_isas()) {
+      const Traced got = isa == Isa::Scalar ? scalar : trace_both_accels(scene, isa, method, rays);
+      EXPECT_TRUE(same_bits(got, scalar)) << isa_name(isa);
+      EXPECT_TRUE(std::isfinite(got.t[0])) << isa_name(isa) << " t " << got.t[0];
+      if (method != Method::Precise) continue;
+      EXPECT_EQ(judge(got, 0, rays.at(0), spheres, false), "") << isa_name(isa);
+      // Correctly rounded: within half an ulp of the exact root.
+      const double half_ulp = 0.5 * (double(std::nextafter(got.t[0], kInf)) - double(got.t[0]));
+      EXPECT_LE(std::fabs(double(got.t[0]) - ref.t), half_ulp * (1 + 1e-6)) << isa_name(isa) << " t " << got.t[0];
+    }
+  }
+}
+
 }  // namespace
 }  // namespace raypack::testing

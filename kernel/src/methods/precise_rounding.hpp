@@ -6,6 +6,7 @@
 // __float128 decide (rare: about the bound over an ulp of the rays).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "../packet.hpp"
@@ -48,20 +49,38 @@ inline int root_side(const float o[3], const float d[3], const float c[3], float
 
 inline float next_down(float v) { return -next_up(-v); }
 
-/// Stores part `part` of a double lane type where lanes [part·size, (part + 1)·size) go.
-inline void store_part(double v, double* out, std::size_t) { out[0] = v; }
-template <class A>
-inline void store_part(const xsimd::batch<double, A>& v, double* out, std::size_t part) {
-  v.store_aligned(out + part * xsimd::batch<double, A>::size);
+/// The roots of one lane from coefficients in __float128 (f = o - c exact,
+/// b = f·d and c = |f|² - r² to 2^-113), as doubles: within an ulp of the
+/// float roots but at tangency. The packet's double roots start from f
+/// rounded to double, which is no root at all where o and c are far apart in
+/// exponent and the ray grazes (0 / 0 when f·d and |f|² - r² round to zero).
+inline void quad_roots(const float o[3], const float d[3], const float c[3], float radius, double* near_t,
+                       double* far_t) {
+  using Q = __float128;
+  Q a = 0, b = 0, f2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    const Q f = Q(o[k]) - Q(c[k]);
+    a += Q(d[k]) * Q(d[k]), b += f * Q(d[k]), f2 += f * f;
+  }
+  const Q c2 = f2 - Q(radius) * Q(radius);
+  const Q disc = b * b - a * c2;
+  const double root = std::sqrt(disc > 0 ? double(disc) : 0.0);
+  const double big = -(double(b) + std::copysign(root, double(b)));
+  if (big == 0.0) {  // b = 0 and a touching ray: one root, at 0
+    *near_t = *far_t = 0.0;
+    return;
+  }
+  const double q = big / double(a), t0 = double(c2) / big;
+  *near_t = std::min(q, t0), *far_t = std::max(q, t0);
 }
 
 /// The correctly rounded root of one lane: which root (tnear decides), then
-/// from the double candidate one float at a time while the root lies beyond
-/// the midpoint to the next float. The double candidate is within an ulp
-/// even at tangency (its error is at most sqrt(2^-50·|f|·r)/|d|).
-inline float rounded_root(const float o[3], const float d[3], const float c[3], float radius, float t_lo,
-                          double near_t, double far_t) {
+/// from a candidate within an ulp (quad_roots) one float at a time while the
+/// root lies beyond the midpoint to the next float.
+inline float rounded_root(const float o[3], const float d[3], const float c[3], float radius, float t_lo) {
   const bool near_root = root_side(o, d, c, radius, true, double(t_lo)) >= 0;
+  double near_t, far_t;
+  quad_roots(o, d, c, radius, &near_t, &far_t);
   float t = float(near_root ? near_t : far_t);
   for (int step = 0; step < 8 && std::isfinite(t); ++step) {
     const float up = next_up(t);
@@ -90,7 +109,7 @@ template <class D>
 struct RootBound {
   D t, err;     ///< the chosen root and its bound
   D near_err;   ///< the bound of the near root (which root tnear picks)
-  D near_t, far_t;
+  D near_t;
 };
 
 template <class D>
@@ -112,7 +131,7 @@ RAYPACK_HOT_INLINE RootBound<D> bounded_root(const PreciseMethod::Origin<D>& o, 
   const D rel_big = (err_b + err_root + u * big) / big;
   const D err_q = D(2.0) * abs(x.q) * (rel_big + D(4.0) * u);
   const D err_t0 = D(2.0) * abs(x.t0) * (D(8.0) * u * f_sum * f_sum / abs(o.f2_r2) + rel_big + D(2.0) * u);
-  return {x.t, select(x.t == x.q, err_q, err_t0), select(x.near_t == x.q, err_q, err_t0), x.near_t, x.far_t};
+  return {x.t, select(x.t == x.q, err_q, err_t0), select(x.near_t == x.q, err_q, err_t0), x.near_t};
 }
 
 /// t (float, in the caller packet's units) of the hit lanes replaced by the
@@ -157,16 +176,11 @@ inline void round_nearest_correctly(const RayPacket<Lane>& r, const SphereLanes<
   for (int k = 0; k < 11; ++k) store(*src[k], v[k]);
   store(t, tv);
   store(select(slow, Lane(1.f), Lane(0.f)), todo);
-  alignas(64) double near_t[W], far_t[W];
-  for (std::size_t part = 0; part < kParts; ++part) {
-    rounding::store_part(bound[part].near_t, near_t, part);
-    rounding::store_part(bound[part].far_t, far_t, part);
-  }
   for (std::size_t l = 0; l < W; ++l) {
     if (todo[l] == 0.f) continue;
     const float o[3] = {v[0][l], v[1][l], v[2][l]}, d[3] = {v[3][l], v[4][l], v[5][l]};
     const float c[3] = {v[6][l], v[7][l], v[8][l]};
-    tv[l] = rounding::rounded_root(o, d, c, v[9][l], v[10][l], near_t[l], far_t[l]);
+    tv[l] = rounding::rounded_root(o, d, c, v[9][l], v[10][l]);
   }
   t = load<Lane>(tv);
 }
