@@ -74,7 +74,7 @@ set_source_files_properties(src/isa/avx2.cpp src/isa/profile_avx2.cpp PROPERTIES
 set_source_files_properties(src/isa/avx512.cpp src/isa/profile_avx512.cpp PROPERTIES
   # -Wno-maybe-uninitialized: g++ 12 warns inside its own _mm512_undefined_ps
   # (avx512fintrin.h), not in raypack code.
-  COMPILE_OPTIONS "${_isa_common};-mavx2;-mfma;-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw;-mavx512vl;-Wno-maybe-uninitialized;-Wno-uninitialized"
+  COMPILE_OPTIONS "${_isa_common};-mavx2;-mfma;-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw;-mavx512vl;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>;-Wno-uninitialized"
   COMPILE_DEFINITIONS "RAYPACK_ISA=isa_avx512")
 
 # Exported symbols and SONAME, then install rules and the CMake / pkg-config

@@ -8,7 +8,7 @@
 #   FUZZ_SECONDS=600 FUZZ_JOBS=2 tools/fuzz.sh
 #   FUZZ_BUILD_DIR=DIR            build directory (default build-fuzz/)
 #   FUZZ_SEED=N                   libFuzzer's random seed (default: a new one each run;
-#                                 CI fixes it so a run is reproducible)
+#                                 .ci/run fixes it, so a CI run is reproducible)
 #   FUZZ_RUNS=N                   stop after N inputs as well (CI: a prefix of a run
 #                                 verified clean with the same seed)
 #
@@ -31,8 +31,10 @@ for t in "${targets[@]}"; do
   fi
 done
 
+# The ISA units at -O1: a third faster to build, and the fuzzer looks for
+# wrong answers and bad memory, not speed.
 cmake -S "$root/tests/fuzz" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ >/dev/null
+  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DRAYPACK_ISA_OPT=-O1 >/dev/null
 cmake --build "$build" -j2
 
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:allocator_may_return_null=1"

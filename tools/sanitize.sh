@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Sanitizer build: the library, the command and the whole test suite with
 # AddressSanitizer + UndefinedBehaviorSanitizer (clang++), run by ctest; any
-# report fails. clang, not g++: g++ takes five to seven times as long to
-# compile the ISA units with the sanitizers on, which put CI past its budget.
+# report fails. clang, not g++: with the sanitizers on, g++ compiles the ISA
+# units several times more slowly, which put CI past its budget.
 #
 #   tools/sanitize.sh              build in build-sanitize/ and run the suite
 #   SANITIZE_BUILD_DIR=DIR tools/sanitize.sh
