@@ -182,7 +182,7 @@ def best_raypack(group, accels=("brute", "bvh")):
 
 
 def print_targets(results, out=sys.stdout):
-    print("\n== targets (issue 4), one core unless said", file=out)
+    print("\n== targets (issues 4 and 18), one core unless said", file=out)
 
     def show(what, value, target, unit=""):
         verdict = "-" if value is None else ("met" if value >= target else "NOT met")
@@ -198,10 +198,13 @@ def print_targets(results, out=sys.stdout):
             show(f"SIMD over scalar, {family} {scene}, brute force, {isa} (x)",
                  ratio(rate(g.get(f"raypack {isa}.stable.brute")), rate(g.get("raypack scalar.stable.brute"))),
                  target)
+    # Issue 4's 1,000 Mrays/s a core was set without a cycle budget and is
+    # withdrawn; issue 18's come from one (docs/profiling.md).
     g = results.get(("render", "default", 1), {})
-    got = best_raypack(g)
-    show(f"default scene render, primary Mrays/s per core ({got[0] if got else '-'})",
-         got[1]["primary_rays_per_s"] / 1e6 if got else None, 1000.0)
+    for isa, target in (("avx512", 400.0), ("avx2", 250.0)):
+        e = g.get(f"raypack {isa}.stable.brute")
+        show(f"default scene render, primary Mrays/s per core, {isa} brute force",
+             e["primary_rays_per_s"] / 1e6 if e else None, target)
     for (family, scene, threads), group in sorted(results.items(), key=lambda kv: scene_key(kv[0][1])):
         n = sphere_count(scene) if scene != "default" else 0
         if family != "render" or threads != 1 or n is None or n > 512:
