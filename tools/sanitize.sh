@@ -33,9 +33,13 @@ flags="-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=al
 # consumers) link a C++ library built with UBSan's C++ checks, whose runtime
 # (and the libstdc++ it calls) clang would otherwise link into C++ programs only.
 link="-fsanitize=address,undefined,float-cast-overflow -fsanitize-link-c++-runtime -lstdc++"
+# -O1 -gline-tables-only for every unit: reports keep file and line, and the
+# build takes less time than at -O2 -g.
+opt="-O1 -gline-tables-only -DNDEBUG"
 cmake -S "$root" -B "$build" \
   -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$opt" -DCMAKE_C_FLAGS_RELWITHDEBINFO="$opt" \
   -DRAYPACK_BUILD_BENCH=OFF -DRAYPACK_BUILD_PYTHON=OFF -DRAYPACK_ISA_OPT=-O1 \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="$link" -DCMAKE_SHARED_LINKER_FLAGS="$link"

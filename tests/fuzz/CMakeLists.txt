@@ -18,7 +18,8 @@ endif()
 # -fsanitize=fuzzer-no-link: coverage for libFuzzer in every unit; only the
 # fuzz executables link the fuzzer's main. The sanitizers abort on the first
 # report (UBSan otherwise prints and continues).
-set(_sanitize -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+# -gline-tables-only: reports keep file and line, at a fraction of -g's build time.
+set(_sanitize -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -gline-tables-only)
 add_compile_options(${_sanitize} -fsanitize=fuzzer-no-link)
 add_link_options(${_sanitize})
 
