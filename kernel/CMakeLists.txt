@@ -34,11 +34,17 @@ add_library(raypack ${RAYPACK_LIBRARY_TYPE}
   src/isa/scalar.cpp
   src/isa/avx2.cpp
   src/isa/avx512.cpp
-  src/profile.cpp
-  src/isa/profile_scalar.cpp
-  src/isa/profile_avx2.cpp
-  src/isa/profile_avx512.cpp)
+  src/profile.cpp)
 add_library(raypack::raypack ALIAS raypack)
+# The profile's cut kernels (render_through, `raypack profile`) are three more
+# ISA units, each about as big as its kernel. A build that never profiles
+# (the fuzz targets) may leave them out; render_through then says so.
+option(RAYPACK_PROFILE_KERNELS "Build the profile's cut kernels (render_through)" ON)
+if(RAYPACK_PROFILE_KERNELS)
+  target_sources(raypack PRIVATE src/isa/profile_scalar.cpp src/isa/profile_avx2.cpp src/isa/profile_avx512.cpp)
+else()
+  target_compile_definitions(raypack PRIVATE RAYPACK_NO_PROFILE_KERNELS)
+endif()
 include(GNUInstallDirs)
 target_include_directories(raypack
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

@@ -40,11 +40,22 @@ Status render_through(const Scene& scene, const Camera& camera, const RenderOpti
                       float* rgb, RenderStats* stats) {
   if (int(last) < 0 || int(last) >= kRenderStageCount)
     return {StatusCode::InvalidArgument, "render_through: stage " + std::to_string(int(last)) + " is unknown"};
+#if defined(RAYPACK_NO_PROFILE_KERNELS)
+  if (last != RenderStage::Store)
+    return {StatusCode::InvalidArgument,
+            "render_through: this raypack was built without the profile's cut kernels (RAYPACK_PROFILE_KERNELS=OFF)"};
+#endif
   return detail::render_stages(scene, camera, options, last, rgb, stats);
 }
 
 namespace detail {
 
+#if defined(RAYPACK_NO_PROFILE_KERNELS)
+const ProfileKernels& profile_kernels(Isa) {
+  static const ProfileKernels none{};  // render_through refuses every cut first
+  return none;
+}
+#else
 const ProfileKernels& profile_kernels(Isa isa) {
   switch (isa) {
     case Isa::Avx512: return avx512_profile_kernels();
@@ -52,6 +63,7 @@ const ProfileKernels& profile_kernels(Isa isa) {
     default: return scalar_profile_kernels();
   }
 }
+#endif
 
 }  // namespace detail
 }  // namespace raypack

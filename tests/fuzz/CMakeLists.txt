@@ -26,6 +26,8 @@ add_link_options(${_sanitize})
 # The library as a static archive, without install rules.
 set(RAYPACK_SHARED OFF CACHE BOOL "" FORCE)
 set(RAYPACK_INSTALL OFF CACHE BOOL "" FORCE)
+# No target profiles: the profile's three cut-kernel units would only add build time.
+set(RAYPACK_PROFILE_KERNELS OFF CACHE BOOL "" FORCE)
 add_subdirectory(${RAYPACK_ROOT}/kernel kernel)
 
 find_package(nlohmann_json 3 REQUIRED)

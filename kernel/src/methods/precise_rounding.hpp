@@ -51,7 +51,7 @@ inline float next_down(float v) { return -next_up(-v); }
 
 /// The roots of one lane from coefficients in __float128 (f = o - c exact,
 /// b = f·d and c = |f|² - r² to 2^-113), as doubles: within an ulp of the
-/// float roots but at tangency. The packet's double roots start from f
+/// float roots except near tangency. The packet's double roots start from f
 /// rounded to double, which is no root at all where o and c are far apart in
 /// exponent and the ray grazes (0 / 0 when f·d and |f|² - r² round to zero).
 inline void quad_roots(const float o[3], const float d[3], const float c[3], float radius, double* near_t,
@@ -66,7 +66,7 @@ inline void quad_roots(const float o[3], const float d[3], const float c[3], flo
   const Q disc = b * b - a * c2;
   const double root = std::sqrt(disc > 0 ? double(disc) : 0.0);
   const double big = -(double(b) + std::copysign(root, double(b)));
-  if (big == 0.0) {  // b = 0 and a touching ray: one root, at 0
+  if (big == 0.0) {  // b = 0 and no positive discriminant: the vertex, t = 0
     *near_t = *far_t = 0.0;
     return;
   }
