@@ -9,7 +9,7 @@
 #   FUZZ_BUILD_DIR=DIR            build directory (default build-fuzz/)
 #   FUZZ_SEED=N                   libFuzzer's random seed (default: a new one each run;
 #                                 .ci/run fixes it, so a CI run is reproducible)
-#   FUZZ_RUNS=N                   stop after N inputs as well (CI: a prefix of a run
+#   FUZZ_RUNS=N                   stop after N inputs as well (say, a prefix of a run
 #                                 verified clean with the same seed)
 #
 # New inputs that reach new code go to build-fuzz/corpus/<target>/ (the seed
@@ -31,8 +31,8 @@ for t in "${targets[@]}"; do
   fi
 done
 
-# The ISA units at -O1: a third faster to build, and the fuzzer looks for
-# wrong answers and bad memory, not speed.
+# The ISA units at -O1: faster to build, and the fuzzer looks for wrong
+# answers and bad memory, not speed.
 cmake -S "$root/tests/fuzz" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DRAYPACK_ISA_OPT=-O1 >/dev/null
 cmake --build "$build" -j2
