@@ -260,4 +260,17 @@ const char* method_label(RPmethod method) {
   return "?";
 }
 
+std::vector<IsaMethod> isa_method_cases(bool with_auto) {
+  std::vector<IsaMethod> cases;
+  if (with_auto)
+    for (RPmethod method : kAllMethods) cases.push_back({RP_ISA_AUTO, method});
+  for (RPisa isa : kAllIsas)
+    for (RPmethod method : kAllMethods) cases.push_back({isa, method});
+  return cases;
+}
+
+std::string isa_method_label(const IsaMethod& c) {
+  return std::string(isa_label(c.isa)) + "_" + method_label(c.method);
+}
+
 }  // namespace raypack::testing

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "raypack/raypack.h"
@@ -79,5 +80,22 @@ inline constexpr RPmethod kAllMethods[] = {RP_METHOD_STABLE, RP_METHOD_NAIVE, RP
                                            RP_METHOD_PRECISE};
 const char* isa_label(RPisa isa);
 const char* method_label(RPmethod method);
+
+/// One parameter of the suites that run every ISA and method.
+struct IsaMethod {
+  RPisa isa;
+  RPmethod method;
+};
+/// Every method on every ISA of kAllIsas, and on RP_ISA_AUTO first if asked.
+std::vector<IsaMethod> isa_method_cases(bool with_auto);
+/// The test name of a case: "<isa>_<method>".
+std::string isa_method_label(const IsaMethod& c);
+/// isa_method_label as GoogleTest's name generator (takes a TestParamInfo).
+struct IsaMethodName {
+  template <class ParamInfo>
+  std::string operator()(const ParamInfo& info) const {
+    return isa_method_label(info.param);
+  }
+};
 
 }  // namespace raypack::testing

@@ -11,19 +11,7 @@
 namespace raypack::testing {
 namespace {
 
-struct Case {
-  RPisa isa;
-  RPmethod method;
-};
-
-std::vector<Case> all_cases() {
-  std::vector<Case> cases;
-  for (RPisa isa : {RP_ISA_AUTO, RP_ISA_SCALAR, RP_ISA_AVX2, RP_ISA_AVX512})
-    for (RPmethod method : kAllMethods) cases.push_back({isa, method});
-  return cases;
-}
-
-class EquivalenceTest : public ::testing::TestWithParam<Case> {
+class EquivalenceTest : public ::testing::TestWithParam<IsaMethod> {
  protected:
   void SetUp() override {
     if (!rp_isa_supported(GetParam().isa)) GTEST_SKIP() << isa_label(GetParam().isa) << " not supported here";
@@ -99,11 +87,8 @@ TEST_P(EquivalenceTest, RenderEqualsTheCppApi) {
   }
 }
 
-std::string case_name(const ::testing::TestParamInfo<Case>& info) {
-  return std::string(isa_label(info.param.isa)) + "_" + method_label(info.param.method);
-}
-
-INSTANTIATE_TEST_SUITE_P(EveryIsaAndMethod, EquivalenceTest, ::testing::ValuesIn(all_cases()), case_name);
+INSTANTIATE_TEST_SUITE_P(EveryIsaAndMethod, EquivalenceTest, ::testing::ValuesIn(isa_method_cases(true)),
+                         IsaMethodName());
 
 TEST(CApi, BestIsaAndSupportMatchTheCppApi) {
   EXPECT_EQ(int(rp_best_isa()), int(raypack::best_isa()));

@@ -14,23 +14,7 @@
 namespace raypack::testing {
 namespace {
 
-struct StreamCase {
-  RPisa isa;
-  RPmethod method;
-};
-
-std::string case_name(const ::testing::TestParamInfo<StreamCase>& info) {
-  return std::string(isa_label(info.param.isa)) + "_" + method_label(info.param.method);
-}
-
-std::vector<StreamCase> all_cases() {
-  std::vector<StreamCase> cases;
-  for (RPisa isa : kAllIsas)
-    for (RPmethod method : kAllMethods) cases.push_back({isa, method});
-  return cases;
-}
-
-class StreamTest : public ::testing::TestWithParam<StreamCase> {
+class StreamTest : public ::testing::TestWithParam<IsaMethod> {
  protected:
   void SetUp() override {
     if (!rp_isa_supported(GetParam().isa)) GTEST_SKIP() << isa_label(GetParam().isa) << " not supported here";
@@ -38,7 +22,7 @@ class StreamTest : public ::testing::TestWithParam<StreamCase> {
 };
 
 /// Checks every clear ray of `rays` against the reference; returns how many were judged.
-std::size_t check_against_reference(const StreamCase& c, const Spheres& spheres, const Rays& rays) {
+std::size_t check_against_reference(const IsaMethod& c, const Spheres& spheres, const Rays& rays) {
   RPscene scene = make_c_scene(spheres);
   const std::size_t n = rays.size();
   Hits hits(n);
@@ -117,7 +101,7 @@ TEST_P(StreamTest, AnyCountAndAlignmentGiveTheSameHits) {
   const Spheres spheres = random_spheres(25, 14);
   const Rays all = random_rays(80, 15);
   RPscene scene = make_c_scene(spheres);
-  const StreamCase c = GetParam();
+  const IsaMethod c = GetParam();
   Hits whole(all.size());
   RPrays view = all.c_view();
   RPhits out = whole.c_view();
@@ -173,7 +157,8 @@ TEST_P(StreamTest, NormalsAreOptional) {
   rp_scene_release(scene);
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryIsaAndMethod, StreamTest, ::testing::ValuesIn(all_cases()), case_name);
+INSTANTIATE_TEST_SUITE_P(EveryIsaAndMethod, StreamTest, ::testing::ValuesIn(isa_method_cases(false)),
+                         IsaMethodName());
 
 }  // namespace
 }  // namespace raypack::testing
