@@ -53,7 +53,7 @@ inline void keep_cut(const detail::CameraFrame& cam, const detail::TileRect& til
 
 /// The occlusion test a tile's shading runs (shade_surface's `occluded`):
 /// over each light's casters when the tile has them (shadow/tile_casters.hpp),
-/// otherwise through the scene's own structure along the light.
+/// otherwise through the scene's own structure along the light (shade.hpp).
 template <class Method>
 struct TileOcclusion {
   const detail::SceneView& scene;
@@ -61,8 +61,7 @@ struct TileOcclusion {
   template <class Lane>
   MaskOf<Lane> operator()(std::size_t l, const RayPacket<Lane>& shadow, int32_t skip) const {
     if (casters != nullptr) return listed_occluded<Method>(scene, shadow, casters->list(l), casters->count(l), skip);
-    const float dir[3] = {scene.light_x[l], scene.light_y[l], scene.light_z[l]};
-    return scene_parallel_occluded<Method>(scene, shadow, dir, skip);
+    return SceneOcclusion<Method>{scene}(l, shadow, skip);
   }
 };
 

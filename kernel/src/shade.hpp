@@ -70,6 +70,20 @@ inline MaskOf<Lane> lit_lanes(const detail::SceneView& s, const Surface<Lane>& s
   return surface.hit_mask && (cos_theta > Lane(0.f));
 }
 
+/// The occlusion test through the scene's own structure along light l
+/// (scene_parallel_occluded: the light's grid or the BVH, else brute force
+/// culled by the packet's beam): shade_surface's `occluded` wherever no tile
+/// lists the casters.
+template <class Method>
+struct SceneOcclusion {
+  const detail::SceneView& scene;
+  template <class Lane>
+  MaskOf<Lane> operator()(std::size_t l, const RayPacket<Lane>& shadow, int32_t skip) const {
+    const float dir[3] = {scene.light_x[l], scene.light_y[l], scene.light_z[l]};
+    return scene_parallel_occluded<Method>(scene, shadow, dir, skip);
+  }
+};
+
 /// Linear RGB of each lane from its surface, and the number of occlusion rays
 /// cast (in `shadow_rays`). `occluded(l, shadow, skip)` gives the lanes of the
 /// occlusion rays `shadow` towards light l that a sphere other than `skip`
@@ -122,11 +136,8 @@ inline Vec3<Lane> shade_surface(const detail::SceneView& s, const detail::Render
 template <class Method, class Lane>
 inline Vec3<Lane> shade(const detail::SceneView& s, const detail::RenderSettings& settings,
                         const RayPacket<Lane>& ray, const HitPacket<Lane>& hit, Lane& shadow_rays) {
-  const auto occluded = [&s](std::size_t l, const RayPacket<Lane>& shadow, int32_t skip) {
-    const float dir[3] = {s.light_x[l], s.light_y[l], s.light_z[l]};
-    return scene_parallel_occluded<Method>(s, shadow, dir, skip);
-  };
-  return shade_surface<Method>(s, settings, ray, surface_of<Method>(s, settings, ray, hit), hit, occluded, shadow_rays);
+  return shade_surface<Method>(s, settings, ray, surface_of<Method>(s, settings, ray, hit), hit,
+                               SceneOcclusion<Method>{s}, shadow_rays);
 }
 
 }  // namespace raypack::RAYPACK_ISA
