@@ -40,6 +40,8 @@ endif()
 add_executable(raypack_tests ${raypack_test_sources})
 target_link_libraries(raypack_tests PRIVATE raypack_test_support GTest::gtest_main)
 target_compile_options(raypack_tests PRIVATE -Wall -Wextra)
+# test_threads.cpp checks the worker pool and its shares (kernel/src/workers.hpp).
+target_include_directories(raypack_tests PRIVATE ${PROJECT_SOURCE_DIR}/kernel/src)
 target_compile_definitions(raypack_tests PRIVATE RAYPACK_TEST_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
 if(TARGET raypack_cli)
   target_compile_definitions(raypack_tests PRIVATE RAYPACK_CLI_PATH="$<TARGET_FILE:raypack_cli>")

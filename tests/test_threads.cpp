@@ -1,14 +1,20 @@
 // The worker pool the renders share (kernel/src/workers.hpp): callers on many
-// threads at once, and a forked child, still get the whole image. That the
-// image does not depend on the thread count is DeterminismTest's
+// threads at once, and a forked child, still get the whole image; a pool
+// thread is the same worker call after call, and the home shares hand every
+// item out once, its own share to each worker first. That the image does not
+// depend on the thread count is DeterminismTest's
 // (tests/hardening/test_determinism.cpp).
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstring>
+#include <mutex>
 #include <thread>
 
 #include "test_support.hpp"
+#include "workers.hpp"
 
 namespace raypack::testing {
 namespace {
@@ -73,6 +79,68 @@ TEST_F(WorkerPool, ForkedChildRendersTheSameImage) {
   ASSERT_EQ(waitpid(child, &status, 0), child);
   ASSERT_TRUE(WIFEXITED(status)) << "child ended by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   EXPECT_EQ(WEXITSTATUS(status), 0) << "the child's image differs";
+}
+
+TEST(WorkerPoolSlots, APoolThreadIsTheSameWorkerEveryCall) {
+  // Worker 0 (the caller) waits until the others have come, so every call
+  // has all three; each of workers 1 and 2 must be one thread throughout.
+  constexpr unsigned kThreads = 3;
+  std::thread::id first[kThreads];
+  for (int call = 0; call < 20; ++call) {
+    std::atomic<unsigned> came{0};
+    std::thread::id id[kThreads];
+    detail::run_workers(kThreads, [&](unsigned w) {
+      id[w] = std::this_thread::get_id();
+      came.fetch_add(1);
+      if (w == 0) {
+        const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+        while (came.load() < kThreads && std::chrono::steady_clock::now() < give_up) std::this_thread::yield();
+      }
+    });
+    ASSERT_EQ(came.load(), kThreads) << "call " << call << ": the pool's threads did not come";
+    for (unsigned w = 1; w < kThreads; ++w) {
+      if (call == 0) first[w] = id[w];
+      EXPECT_EQ(id[w], first[w]) << "call " << call << ": worker " << w << " ran on another thread";
+    }
+  }
+}
+
+/// The items each worker of `workers` takes when only those in `come` run,
+/// one after another, in that order.
+std::vector<std::vector<uint64_t>> taken_in_turn(uint64_t count, unsigned workers, const std::vector<unsigned>& come) {
+  detail::Shares shares(count, workers);
+  std::vector<std::vector<uint64_t>> taken(workers);
+  for (unsigned w : come) shares.run(w, [&](uint64_t i) { taken[w].push_back(i); });
+  return taken;
+}
+
+TEST(Shares, AWorkerTakesItsOwnShareFirstThenTheOthersFromTheirBack) {
+  // 10 items, 2 workers: shares [0, 5) and [5, 10). Worker 1 alone takes its
+  // own from the front, then worker 0's from the back.
+  EXPECT_THAT(taken_in_turn(10, 2, {1})[1], ::testing::ElementsAre(5, 6, 7, 8, 9, 4, 3, 2, 1, 0));
+  // 7 items, 3 workers: [0, 3), [3, 5), [5, 7), the larger shares first.
+  const auto taken = taken_in_turn(7, 3, {0, 1, 2});
+  EXPECT_THAT(taken[0], ::testing::ElementsAre(0, 1, 2, 4, 3, 6, 5));
+  EXPECT_TRUE(taken[1].empty() && taken[2].empty());
+}
+
+TEST(Shares, EveryItemOnceWhicheverWorkersComeAndWhenever) {
+  for (uint64_t count : {0u, 1u, 2u, 7u, 48u, 1000u})
+    for (unsigned workers : {1u, 2u, 3u, 8u}) {
+      // Some workers never come; those that do run at once on threads.
+      for (unsigned skip = 0; skip < workers; ++skip) {
+        detail::Shares shares(count, workers);
+        std::vector<std::atomic<int>> times(count);
+        std::vector<std::thread> threads;
+        for (unsigned w = 0; w < workers; ++w)
+          if (w != skip || workers == 1)
+            threads.emplace_back([&, w] { shares.run(w, [&](uint64_t i) { times[i].fetch_add(1); }); });
+        for (std::thread& t : threads) t.join();
+        for (uint64_t i = 0; i < count; ++i)
+          ASSERT_EQ(times[i].load(), 1) << "item " << i << " of " << count << ", " << workers
+                                        << " workers, worker " << skip << " absent";
+      }
+    }
 }
 
 }  // namespace

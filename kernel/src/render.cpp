@@ -1,7 +1,6 @@
 // The renderer: validates the camera, cuts the image into tiles and hands them
 // to the worker pool (workers.hpp); each tile runs the chosen ISA's tile kernel.
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -119,14 +118,15 @@ Status render_stages(const Scene& scene, const Camera& camera, const RenderOptio
   // More workers than runs only costs thread starts.
   threads = unsigned(std::min<uint64_t>(threads, run_count));
 
-  // Runs are handed out by an atomic counter; every pixel is computed by the
-  // same code whichever thread takes its tile, so the image does not depend
-  // on the thread count or the order.
-  std::atomic<uint64_t> next{0};
+  // Runs are handed out in home shares (workers.hpp): frame after frame a
+  // worker renders mostly the same bands, which stay in its core's caches.
+  // Every pixel is computed by the same code whichever thread takes its
+  // tile, so the image does not depend on the thread count or the order.
+  detail::Shares shares(run_count, threads);
   std::vector<uint64_t> shadow_rays(threads, 0);
   auto worker = [&](unsigned w) {
     uint64_t local = 0;  // one write to the shared counts at the end, for the same reason
-    for (uint64_t r = next.fetch_add(1); r < run_count; r = next.fetch_add(1)) {
+    shares.run(w, [&](uint64_t r) {
       for (uint64_t t = r * run; t < std::min(tile_count, (r + 1) * run); ++t) {
         const uint32_t tx = uint32_t(t % tiles_x), ty = uint32_t(t / tiles_x);
         const detail::TileRect tile{tx * detail::kTileSize, ty * detail::kTileSize,
@@ -134,7 +134,7 @@ Status render_stages(const Scene& scene, const Camera& camera, const RenderOptio
                                     std::min(frame.height, (ty + 1) * detail::kTileSize)};
         render_tile(view, frame, settings, tile, rgb, &local);
       }
-    }
+    });
     shadow_rays[w] = local;
   };
   const auto start = std::chrono::steady_clock::now();

@@ -74,7 +74,6 @@ class Pool {
       const std::lock_guard<std::mutex> lock(m_);
       job_ = &work;
       slots_ = std::min(threads, started_ + 1);
-      next_slot_ = 1;
       sleepers = sleeping_ != 0;
       generation_.fetch_add(1, std::memory_order_release);
     }
@@ -84,7 +83,7 @@ class Pool {
     work(0);
     {
       const std::lock_guard<std::mutex> lock(m_);
-      slots_ = next_slot_;  // no worker joins from now on
+      slots_ = 0;  // no worker joins from now on
     }
     if (!spin_until([&] { return running_.load(std::memory_order_acquire) == 0; }, kCallerSpin)) {
       std::unique_lock<std::mutex> lock(m_);
@@ -101,14 +100,17 @@ class Pool {
   void grow(unsigned wanted) {
     for (; started_ < wanted; ++started_) {
       try {
-        std::thread([this] { loop(); }).detach();  // the pool lives until the process ends
+        const unsigned slot = started_ + 1;
+        std::thread([this, slot] { loop(slot); }).detach();  // the pool lives until the process ends
       } catch (const std::system_error&) {
         return;  // fewer threads: the job runs on those there are
       }
     }
   }
 
-  void loop() {
+  /// A pool thread's life. It is always worker `slot` of the jobs it joins,
+  /// so that a job's Shares give it the same part of the work every time.
+  void loop(unsigned slot) {
     t_in_job = true;  // everything this thread runs is some job's work
     uint64_t seen = generation_.load(std::memory_order_acquire);
     for (;;) {
@@ -119,12 +121,11 @@ class Pool {
       wake_.wait(lock, [&] { return generation_.load(std::memory_order_relaxed) != seen; });
       --sleeping_;
       seen = generation_.load(std::memory_order_relaxed);
-      if (job_ == nullptr || next_slot_ >= slots_) continue;
-      const unsigned w = next_slot_++;
+      if (job_ == nullptr || slot >= slots_) continue;
       running_.fetch_add(1, std::memory_order_relaxed);
       const std::function<void(unsigned)>* job = job_;
       lock.unlock();
-      (*job)(w);
+      (*job)(slot);
       lock.lock();
       // The caller spins on running_ (release: the job's writes are seen) and
       // sleeps on done_ only once it has said so.
@@ -139,7 +140,7 @@ class Pool {
   std::atomic<uint64_t> generation_{0};
   std::atomic<unsigned> running_{0};  ///< workers inside the job (changed under m_)
   const std::function<void(unsigned)>* job_ = nullptr;
-  unsigned slots_ = 0, next_slot_ = 0;
+  unsigned slots_ = 0;  ///< workers [1, slots_) may join the job (0 once the caller's part is done)
   unsigned sleeping_ = 0;     ///< workers asleep on wake_
   bool caller_waits_ = false;  ///< the caller sleeps on done_
   unsigned started_ = 0;  ///< threads started (only run() grows it, holding busy_)
@@ -176,6 +177,37 @@ void run_own_threads(unsigned threads, const std::function<void(unsigned)>& work
 }
 
 }  // namespace
+
+Shares::Shares(uint64_t count, unsigned workers) : ranges_(new Range[workers]), workers_(workers) {
+  // Shares differ by at most one item, the larger first.
+  const uint64_t each = count / workers, extra = count % workers;
+  uint64_t begin = 0;
+  for (unsigned s = 0; s < workers; ++s) {
+    const uint64_t end = begin + each + (s < extra ? 1 : 0);
+    ranges_[s].span.store(begin | (end << 32), std::memory_order_relaxed);
+    begin = end;
+  }
+}
+
+uint64_t Shares::take_front(unsigned s) {
+  std::atomic<uint64_t>& span = ranges_[s].span;
+  uint64_t v = span.load(std::memory_order_relaxed);
+  for (;;) {
+    const uint64_t front = v & 0xffffffffu, back = v >> 32;
+    if (front >= back) return kNone;
+    if (span.compare_exchange_weak(v, v + 1, std::memory_order_relaxed)) return front;
+  }
+}
+
+uint64_t Shares::take_back(unsigned s) {
+  std::atomic<uint64_t>& span = ranges_[s].span;
+  uint64_t v = span.load(std::memory_order_relaxed);
+  for (;;) {
+    const uint64_t front = v & 0xffffffffu, back = v >> 32;
+    if (front >= back) return kNone;
+    if (span.compare_exchange_weak(v, v - (uint64_t(1) << 32), std::memory_order_relaxed)) return back - 1;
+  }
+}
 
 unsigned max_workers() {
   static const unsigned cap = std::min(1024u, 4 * std::max(1u, std::thread::hardware_concurrency()));

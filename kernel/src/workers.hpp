@@ -5,7 +5,10 @@
 // so the threads live as long as the process.
 #pragma once
 
+#include <atomic>
+#include <cstdint>
 #include <functional>
+#include <memory>
 
 namespace raypack::detail {
 
@@ -20,6 +23,40 @@ namespace raypack::detail {
 /// made from inside a job, gets threads of its own. After fork() the child
 /// makes a new pool (the parent's threads do not exist there).
 void run_workers(unsigned threads, const std::function<void(unsigned)>& work);
+
+/// Items [0, count) handed to `workers` workers, each with a home share:
+/// worker w takes the items of its own contiguous share from the front, then
+/// helps with the others' shares from their back. Calls with the same count
+/// and workers give a worker mostly the same items each time, so what it
+/// writes (a band of the framebuffer, a chunk of hits) stays in its core's
+/// caches instead of moving to the other core's every frame; every item is
+/// still done when some worker never comes (run_workers).
+class Shares {
+ public:
+  /// count < 2^32 (a render's runs, a stream's chunks); workers >= 1. Throws
+  /// std::bad_alloc.
+  Shares(uint64_t count, unsigned workers);
+  /// Worker w's part: calls take(i) for each item it gets.
+  template <class Take>
+  void run(unsigned w, Take&& take) {
+    for (uint64_t i; (i = take_front(w)) != kNone;) take(i);
+    for (unsigned k = 1; k < workers_; ++k)
+      for (uint64_t i; (i = take_back((w + k) % workers_)) != kNone;) take(i);
+  }
+
+ private:
+  static constexpr uint64_t kNone = ~uint64_t(0);
+  /// A share's items not yet taken, [front, back), packed in one word so that
+  /// the owner and a helper never take the same item.
+  struct alignas(64) Range {
+    std::atomic<uint64_t> span{0};  ///< front in the low 32 bits, back in the high
+  };
+  uint64_t take_front(unsigned s);
+  uint64_t take_back(unsigned s);
+
+  std::unique_ptr<Range[]> ranges_;
+  unsigned workers_;
+};
 
 /// The most workers a call gets: four a core (more only adds switching), at
 /// most 1024.

@@ -1,8 +1,7 @@
-// The stream chunk driver: chunks taken from a shared counter by the pool's workers.
+// The stream chunk driver: chunks handed to the pool's workers in home shares.
 #include "chunks.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <thread>
 
 #include "../workers.hpp"
@@ -21,11 +20,14 @@ void for_stream_chunks(std::size_t count, unsigned threads,
     for (std::size_t b = 0; b < count; b += kStreamChunkRays) trace(b, std::min(count, b + kStreamChunkRays), 0);
     return;
   }
-  std::atomic<std::size_t> next{0};
+  // Home shares (workers.hpp): a caller that traces the same stream again
+  // finds each chunk's rays and hits in the caches of the core that had them.
+  Shares shares((count + kStreamChunkRays - 1) / kStreamChunkRays, threads);
   run_workers(threads, [&](unsigned worker) {
-    for (std::size_t b = next.fetch_add(kStreamChunkRays, std::memory_order_relaxed); b < count;
-         b = next.fetch_add(kStreamChunkRays, std::memory_order_relaxed))
+    shares.run(worker, [&](uint64_t c) {
+      const std::size_t b = std::size_t(c) * kStreamChunkRays;
       trace(b, std::min(count, b + kStreamChunkRays), worker);
+    });
   });
 }
 
