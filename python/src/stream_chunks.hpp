@@ -1,9 +1,13 @@
 // A ray stream cut into contiguous chunks traced on several threads.
 //
-// The C++ stream calls take no thread count yet; until the library has a
-// threaded stream call, this is the one place the binding spreads a stream
-// over cores. Every ray's result depends on that ray alone, so the output is
-// the same bits for any thread count and any chunk order.
+// numpy gives rays as (M, 3) rows; the library takes SoA columns. Each
+// worker gathers one chunk into SoA scratch of its own and traces it with
+// the library's one-thread call, so the gather runs on every core and no
+// copy of the whole stream is made (the library's threaded call would need
+// the whole stream as columns first). The workers are the library's pool,
+// which renders and the C++ stream calls use too. Every ray's result depends on that
+// ray alone, so the output is the same bits for any thread count and any
+// chunk order.
 #pragma once
 
 #include <algorithm>
@@ -11,11 +15,11 @@
 #include <cstddef>
 #include <mutex>
 #include <new>
-#include <system_error>
 #include <thread>
-#include <vector>
 
 #include <raypack/raypack.hpp>
+
+#include "workers.hpp"  // the library's worker pool and home shares (kernel/src)
 
 namespace raypack::python {
 
@@ -37,15 +41,18 @@ struct ChunkFailure {
 };
 
 /// Runs trace(scratch, begin, end) -> Status over [0, count) in chunks of at
-/// most kChunkRays, on `threads` threads (0: every core; the calling thread
-/// is one of them), each thread with a Scratch of its own. Chunks are handed
-/// out in increasing order; after a failure no later chunk starts, so the
-/// failure reported is the first in the stream whatever the thread count.
+/// most kChunkRays, on `threads` of the library's pool workers (0: every
+/// core; the calling thread is one of them), each with a Scratch of its own.
+/// Chunks are handed out in the library's home shares (detail::Shares), so
+/// a core traces mostly the same chunks call after call and finds their
+/// output lines in its own cache. After a failure no chunk above it starts,
+/// and every chunk below it still runs, so the failure reported is the
+/// first in the stream whatever the thread count.
 template <class Scratch, class Trace>
 ChunkFailure trace_in_chunks(std::size_t count, unsigned threads, const Trace& trace) {
   const std::size_t chunks = (count + kChunkRays - 1) / kChunkRays;
-  const unsigned workers = unsigned(std::min<std::size_t>(thread_count(threads), std::max<std::size_t>(chunks, 1)));
-  std::atomic<std::size_t> next{0};
+  const unsigned workers = unsigned(std::min<std::size_t>(
+      {thread_count(threads), std::max<std::size_t>(chunks, 1), detail::max_workers()}));
   std::atomic<std::size_t> first_failed{chunks};
   std::mutex failure_lock;
   ChunkFailure failure;
@@ -58,27 +65,24 @@ ChunkFailure trace_in_chunks(std::size_t count, unsigned threads, const Trace& t
       first_failed.store(chunk);
     }
   };
-  auto work = [&] {
-    try {
-      Scratch scratch;
-      for (std::size_t c = next++; c < chunks && c < first_failed.load(); c = next++) {
-        const std::size_t begin = c * kChunkRays;
-        Status s = trace(scratch, begin, std::min(count, begin + kChunkRays));
-        if (!s.ok()) fail(c, std::move(s));
-      }
-    } catch (const std::bad_alloc&) {
-      fail(0, {StatusCode::OutOfMemory, "out of memory for the ray chunks' scratch"});
-    }
-  };
-
-  std::vector<std::thread> helpers;
   try {
-    for (unsigned w = 1; w < workers; ++w) helpers.emplace_back(work);
-  } catch (const std::system_error&) {
-    // Fewer threads than asked: the ones started and the caller do the work.
+    detail::Shares shares(chunks, workers);
+    detail::run_workers(workers, [&](unsigned w) {
+      try {
+        Scratch scratch;
+        shares.run(w, [&](uint64_t c) {
+          if (c >= first_failed.load()) return;
+          const std::size_t begin = std::size_t(c) * kChunkRays;
+          Status s = trace(scratch, begin, std::min(count, begin + kChunkRays));
+          if (!s.ok()) fail(std::size_t(c), std::move(s));
+        });
+      } catch (const std::bad_alloc&) {
+        fail(0, {StatusCode::OutOfMemory, "out of memory for the ray chunks' scratch"});
+      }
+    });
+  } catch (const std::bad_alloc&) {
+    fail(0, {StatusCode::OutOfMemory, "out of memory for the ray chunks' shares"});
   }
-  work();
-  for (std::thread& t : helpers) t.join();
   return failure;
 }
 
