@@ -100,8 +100,11 @@ class Pool {
   void grow(unsigned wanted) {
     for (; started_ < wanted; ++started_) {
       try {
+        // The thread counts jobs from now: it joins the one about to be
+        // published even if it starts running only after that.
         const unsigned slot = started_ + 1;
-        std::thread([this, slot] { loop(slot); }).detach();  // the pool lives until the process ends
+        const uint64_t seen = generation_.load(std::memory_order_relaxed);
+        std::thread([this, slot, seen] { loop(slot, seen); }).detach();  // the pool lives until the process ends
       } catch (const std::system_error&) {
         return;  // fewer threads: the job runs on those there are
       }
@@ -110,9 +113,8 @@ class Pool {
 
   /// A pool thread's life. It is always worker `slot` of the jobs it joins,
   /// so that a job's Shares give it the same part of the work every time.
-  void loop(unsigned slot) {
+  void loop(unsigned slot, uint64_t seen) {
     t_in_job = true;  // everything this thread runs is some job's work
-    uint64_t seen = generation_.load(std::memory_order_acquire);
     for (;;) {
       // Spin a little first: the next frame usually comes within it.
       spin_until([&] { return generation_.load(std::memory_order_acquire) != seen; }, kSpin);
