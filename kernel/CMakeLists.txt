@@ -71,16 +71,24 @@ target_compile_options(raypack PRIVATE -ffp-contract=off -fno-fast-math)
 # heavily templated ISA units several times faster under ASan.
 set(RAYPACK_ISA_OPT "-O3" CACHE STRING "Optimisation flag of the ISA units")
 set(_isa_common ${RAYPACK_ISA_OPT} -fno-trapping-math)
+# inline-unit-growth (g++), SIMD units: a unit instantiates every kernel for
+# four methods, and past g++'s default growth limit for a unit (40%) it
+# stops inlining the small lane helpers into the tile and traversal loops,
+# which then pay a call and spill their registers at every helper. Inlining
+# moves no rounding (-ffp-contract=off below), so results keep their bits.
+# Not the scalar unit: there the same limit keeps the brute-force stream
+# loop lean (lifted, it runs half as many instructions again).
+set(_isa_simd_inline $<$<CXX_COMPILER_ID:GNU>:--param=inline-unit-growth=1000>)
 # The profile's cut kernels (src/isa/profile_*.cpp) take their ISA's flags.
 set_source_files_properties(src/isa/scalar.cpp src/isa/profile_scalar.cpp PROPERTIES
   COMPILE_OPTIONS "${_isa_common}" COMPILE_DEFINITIONS "RAYPACK_ISA=isa_scalar")
 set_source_files_properties(src/isa/avx2.cpp src/isa/profile_avx2.cpp PROPERTIES
-  COMPILE_OPTIONS "${_isa_common};-mavx2;-mfma"
+  COMPILE_OPTIONS "${_isa_common};${_isa_simd_inline};-mavx2;-mfma"
   COMPILE_DEFINITIONS "RAYPACK_ISA=isa_avx2")
 set_source_files_properties(src/isa/avx512.cpp src/isa/profile_avx512.cpp PROPERTIES
   # -Wno-maybe-uninitialized: g++ 12 warns inside its own _mm512_undefined_ps
   # (avx512fintrin.h), not in raypack code.
-  COMPILE_OPTIONS "${_isa_common};-mavx2;-mfma;-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw;-mavx512vl;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>;-Wno-uninitialized"
+  COMPILE_OPTIONS "${_isa_common};${_isa_simd_inline};-mavx2;-mfma;-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw;-mavx512vl;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>;-Wno-uninitialized"
   COMPILE_DEFINITIONS "RAYPACK_ISA=isa_avx512")
 
 # Exported symbols and SONAME, then install rules and the CMake / pkg-config
