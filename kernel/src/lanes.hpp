@@ -242,4 +242,17 @@ inline Lane from_double_parts(const DoubleOf<Lane> (&parts)[DoubleLanes<Lane>::k
   }
 }
 
+/// Bit c set where lane c of the mask is set.
+inline uint32_t mask_bits(bool m) { return m ? 1u : 0u; }
+template <class A>
+inline uint32_t mask_bits(const xsimd::batch_bool<float, A>& m) {
+  constexpr std::size_t kLanes = xsimd::batch<float, A>::size;
+  static_assert(kLanes == 8 || kLanes == 16, "8 lanes (AVX2) or 16 (AVX-512)");
+  if constexpr (kLanes == 8) {
+    return uint32_t(_mm256_movemask_ps(m));
+  } else {
+    return uint32_t(static_cast<uint16_t>(m));  // an AVX-512 mask register (__mmask16) is the bits
+  }
+}
+
 }  // namespace raypack::RAYPACK_ISA

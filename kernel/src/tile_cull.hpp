@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "bvh/interval.hpp"
+#include "beam.hpp"
 #include "bvh/margin.hpp"
 #include "camera_frame.hpp"
 #include "tile_rect.hpp"

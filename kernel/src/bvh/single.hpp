@@ -62,7 +62,7 @@ inline uint32_t single_children(const WideRay<C>& w, const detail::BvhNode& node
   for (std::size_t c = 0; c < detail::kBvhWidth; c += CW) {
     if (c >= node.count) break;
     // Each box widened by the root's margin, or (local) by the margin times
-    // its own reach from the origin (interval.hpp).
+    // its own reach from the origin (beam.hpp).
     C entry[3], exit[3], reach(1.f);
     for (int k = 0; k < 3; ++k) {
       entry[k] = load<C>(rows + w.entry[k] + c) - w.org[k];

@@ -30,7 +30,7 @@ namespace raypack::RAYPACK_ISA {
 /// spheres inside: the reach of the root box from the origin (`widen`, as t
 /// per axis), or, when that is large against the scene's small spheres
 /// (`local`), each box's own reach (`scale`: t per axis per unit of reach;
-/// interval.hpp).
+/// beam.hpp).
 template <class Lane>
 struct BoxFrame {
   Vec3<Lane> org, inv, scale, widen;
@@ -207,15 +207,16 @@ inline void bvh_nearest(const detail::Bvh& bvh, const RayPacket<Lane>& r, HitPac
       const uint32_t first = detail::BvhRef::first(e.ref), count = detail::BvhRef::count(e.ref);
       bool changed = false;
       Lane t_bound_with_ties = next_up(hit.t);  // accepts t == hit.t, for the index tie rule
-      for (uint32_t bits = beam_spheres<Lane>(beam, bvh.spheres.cx.data(), bvh.spheres.cy.data(), bvh.spheres.cz.data(),
-                                                         bvh.spheres.radius.data(), first, count, limit); bits != 0; bits &= bits - 1) {
-        const uint32_t i = first + uint32_t(__builtin_ctz(bits));
+      beam_spheres_until<Lane>(beam, bvh.spheres.cx.data(), bvh.spheres.cy.data(), bvh.spheres.cz.data(),
+                               bvh.spheres.radius.data(), first, count, limit, [&](uint32_t i) {
         Lane t = r.tmax;  // set by intersect where it returns a hit
         const MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(bvh.spheres, i), t_bound_with_ties, t);
-        if (!nearest_epilog_any_order(m, t, bvh.spheres.id[i], hit)) continue;
-        t_bound_with_ties = next_up(hit.t);
-        changed = true;
-      }
+        if (nearest_epilog_any_order(m, t, bvh.spheres.id[i], hit)) {
+          t_bound_with_ties = next_up(hit.t);
+          changed = true;
+        }
+        return false;
+      });
       if (changed) limit = reduce_max(select(live, hit.t, -inf));
       continue;
     }
@@ -261,17 +262,19 @@ inline MaskOf<Lane> bvh_tree_occluded(const detail::Bvh& bvh, const RayPacket<La
     const uint32_t ref = stack[--top];
     if (detail::BvhRef::is_leaf(ref)) {
       const uint32_t first = detail::BvhRef::first(ref), count = detail::BvhRef::count(ref);
-      for (uint32_t bits = beam_spheres<Lane>(beam, bvh.spheres.cx.data(), bvh.spheres.cy.data(), bvh.spheres.cz.data(),
-                                                         bvh.spheres.radius.data(), first, count, limit); bits != 0; bits &= bits - 1) {
-        const uint32_t i = first + uint32_t(__builtin_ctz(bits));
-        if (bvh.spheres.id[i] == skip) continue;
-        Lane t = r.tmax;  // set by intersect where it returns a hit
-        const MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(bvh.spheres, i), tlimit, t);
-        if (!any(m)) continue;
-        if (occluded_epilog(m, inactive, blocked)) return blocked;
-        tlimit = select(blocked, -inf, tlimit);
-        limit = reduce_max(select(lanes_not(inactive), tlimit, -inf));
-      }
+      const bool done = beam_spheres_until<Lane>(
+          beam, bvh.spheres.cx.data(), bvh.spheres.cy.data(), bvh.spheres.cz.data(), bvh.spheres.radius.data(), first,
+          count, limit, [&](uint32_t i) {
+            if (bvh.spheres.id[i] == skip) return false;
+            Lane t = r.tmax;  // set by intersect where it returns a hit
+            const MaskOf<Lane> m = Method::intersect(r, broadcast_leaf_sphere<Lane>(bvh.spheres, i), tlimit, t);
+            if (!any(m)) return false;
+            if (occluded_epilog(m, inactive, blocked)) return true;
+            tlimit = select(blocked, -inf, tlimit);
+            limit = reduce_max(select(lanes_not(inactive), tlimit, -inf));
+            return false;
+          });
+      if (done) return blocked;
       continue;
     }
     const detail::BvhNode& node = bvh.nodes[ref];

@@ -1,7 +1,7 @@
 // Any hit of a packet of parallel rays by brute force: the shadow rays of a
 // packet towards one distant light share their direction, so the packet is a
 // beam (an origin box swept along one direction). The beam culls the scene's
-// spheres 8 at a time with the BVH's interval test (bvh/interval.hpp), and
+// spheres 8 at a time with the beam's sphere test (beam.hpp), and
 // only the spheres it can reach get the method's per-lane test. Scenes of
 // fewer than kParallelCullMin spheres (the default scene's 7) keep the
 // per-lane loop, which costs less there.
@@ -12,7 +12,7 @@
 #include <limits>
 
 #include "../hit_epilog.hpp"
-#include "../bvh/interval.hpp"
+#include "../beam.hpp"
 #include "../bvh/margin.hpp"
 #include "../intersect.hpp"
 
@@ -75,19 +75,12 @@ inline MaskOf<Lane> parallel_occluded(const detail::SceneView& s, const RayPacke
     if (!any(live)) return blocked;
     const Beam beam = parallel_beam<Method>(r, dir, live);
     const float tlimit = reduce_max(select(live, r.tmax, Lane(-std::numeric_limits<float>::infinity())));
-    constexpr uint32_t kRun = uint32_t(detail::kBvhMaxLeaf);
-    for (uint32_t first = 0; first < s.sphere_count; first += kRun) {
-      const uint32_t count = uint32_t(std::min<std::size_t>(kRun, s.sphere_count - first));
-      for (uint32_t bits = beam_spheres<Lane>(beam, s.cx, s.cy, s.cz, s.radius, first, count, tlimit); bits != 0;
-           bits &= bits - 1) {
-        const uint32_t i = first + uint32_t(__builtin_ctz(bits));
-        if (int32_t(i) == skip) continue;
-        Lane t = r.tmax;
-        const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), r.tmax, t);
-        if (!any(m)) continue;
-        if (occluded_epilog(m, inactive, blocked)) return blocked;
-      }
-    }
+    beam_spheres_until<Lane>(beam, s.cx, s.cy, s.cz, s.radius, s.sphere_count, tlimit, [&](uint32_t i) {
+      if (int32_t(i) == skip) return false;
+      Lane t = r.tmax;
+      const MaskOf<Lane> m = Method::intersect(r, broadcast_sphere<Lane>(s, i), r.tmax, t);
+      return any(m) && occluded_epilog(m, inactive, blocked);
+    });
     return blocked;
   }
 }

@@ -2,7 +2,7 @@
 // occlusion rays towards one distant light are parallel and start at the
 // origins the tile's shading computed, so together they are one beam (the box
 // of those origins swept along the light). The scene's spheres are culled
-// with that beam once a tile (the interval test of bvh/interval.hpp, as
+// with that beam once a tile (the sphere test of beam.hpp, as
 // shadow/parallel.hpp does per packet), and the tile's shadow packets test
 // only the spheres left. The beam holds every ray it stands for and the test
 // is conservative, so the answers are brute force's.
@@ -110,15 +110,12 @@ inline bool tile_casters(const detail::SceneView& s, const OriginBox<Lane>* boxe
         out.index[n++] = i;
       }
     } else {
-      constexpr uint32_t kRun = uint32_t(detail::kBvhMaxLeaf);
-      for (uint32_t first = 0; first < s.sphere_count; first += kRun) {
-        const uint32_t count = uint32_t(std::min<std::size_t>(kRun, s.sphere_count - first));
-        for (uint32_t bits = beam_spheres<Lane>(beam, s.cx, s.cy, s.cz, s.radius, first, count, inf); bits != 0;
-             bits &= bits - 1) {
-          if (n == TileCasters::kMax) return false;
-          out.index[n++] = first + uint32_t(__builtin_ctz(bits));
-        }
-      }
+      const bool full = beam_spheres_until<Lane>(beam, s.cx, s.cy, s.cz, s.radius, s.sphere_count, inf, [&](uint32_t i) {
+        if (n == TileCasters::kMax) return true;
+        out.index[n++] = i;
+        return false;
+      });
+      if (full) return false;
     }
   }
   out.begin[s.light_count] = n;
