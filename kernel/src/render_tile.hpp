@@ -189,42 +189,66 @@ __attribute__((noinline)) void render_tile_casting(const detail::SceneView& scen
   *shadow_rays += uint64_t(shadow_count);
 }
 
+/// How a tile is traced; tile_path chooses, once a tile.
+enum class TilePath {
+  Background,  ///< no sphere in reach: the background is stored
+  Casting,     ///< the tile's list of spheres, in two passes with its shadow casters (render_tile_casting)
+  Listed,      ///< the tile's list of spheres, packet by packet
+  TileScene,   ///< the BVH's small scene of the spheres in the tile's reach
+  Scene,       ///< the scene's own structure, packet by packet
+};
+
+/// The tile's path, with the list (Casting, Listed) or the tile scene
+/// (TileScene) it traces. Brute force culls to a list when the scene is
+/// small enough to list; the BVH makes a tile scene when the spheres in
+/// reach are few. A list is cast in two passes for shadowed Lambert with at
+/// most TileCasters::kMaxLights lights (and a whole tile).
+template <class Method, class Lane>
+inline TilePath tile_path(const detail::SceneView& scene, const detail::CameraFrame& cam,
+                          const detail::RenderSettings& settings, const detail::TileRect& tile,
+                          uint32_t (&listed)[kTileCullMax], uint32_t& listed_count, TileScene& tile_scene) {
+  listed_count = 0;
+  const TilePlanes planes = tile_planes<Method>(cam, tile);
+  if (!planes.valid) return TilePath::Scene;
+  if (scene.bvh != nullptr) {
+    if (!bvh_tile_scene<Method, Lane>(*scene.bvh, cam, planes, tile_scene)) return TilePath::Scene;
+    listed_count = uint32_t(tile_scene.count);
+    return listed_count == 0 ? TilePath::Background : TilePath::TileScene;
+  }
+  if (scene.sphere_count > kTileCullMax) return TilePath::Scene;
+  if (scene.sphere_count != 0) listed_count = tile_spheres<Lane>(scene, cam.spheres, planes, listed);
+  if (listed_count == 0) return TilePath::Background;
+  const bool casts = settings.shading == Shading::Lambert && settings.shadows && scene.light_count != 0 &&
+                     scene.light_count <= TileCasters::kMaxLights && tile.x1 - tile.x0 <= detail::kTileSize &&
+                     tile.y1 - tile.y0 <= detail::kTileSize;
+  return casts ? TilePath::Casting : TilePath::Listed;
+}
+
 template <class Method, class Lane, RenderStage kLast = RenderStage::Store>
 inline void render_tile(const detail::SceneView& scene, const detail::CameraFrame& cam,
                         const detail::RenderSettings& settings, const detail::TileRect& tile,
                         float* rgb, uint64_t* shadow_rays) {
   using Block = PacketBlock<Lane>;
   const BlockOffsets<Lane> offsets;
-  // The spheres this tile's rays can reach (brute force: a list of the
-  // scene's; BVH: a small scene of its own when they are few); none, the
-  // background.
-  const TilePlanes planes = tile_planes<Method>(cam, tile);
   uint32_t listed[kTileCullMax];
   uint32_t listed_count = 0;
-  const bool culled = planes.valid && scene.bvh == nullptr && scene.sphere_count <= kTileCullMax;
   TileScene tile_scene;
-  const bool use_tile_scene =
-      planes.valid && scene.bvh != nullptr && bvh_tile_scene<Method, Lane>(*scene.bvh, cam, planes, tile_scene);
-  if (culled || use_tile_scene) {
-    if (culled && scene.sphere_count != 0) listed_count = tile_spheres<Lane>(scene, cam.spheres, planes, listed);
-    if (use_tile_scene) listed_count = uint32_t(tile_scene.count);
-    if (listed_count == 0) {
-      if constexpr (!runs(kLast, RenderStage::Store)) return;  // the background is stored
+  const TilePath path = tile_path<Method, Lane>(scene, cam, settings, tile, listed, listed_count, tile_scene);
+  if (path == TilePath::Background) {
+    if constexpr (runs(kLast, RenderStage::Store)) {
       for (uint32_t y = tile.y0; y < tile.y1; ++y) {
         float* out = rgb + (std::size_t(y) * cam.width + tile.x0) * 3;
         for (uint32_t x = tile.x0; x < tile.x1; ++x, out += 3)
           out[0] = scene.background[0], out[1] = scene.background[1], out[2] = scene.background[2];
       }
-      return;
     }
+    return;
   }
   if constexpr (!runs(kLast, RenderStage::CameraRays)) {
     keep_cut(cam, tile, float(listed_count), rgb);
     return;
   }
-  if (culled && settings.shading == Shading::Lambert && settings.shadows && scene.light_count != 0 &&
-      scene.light_count <= TileCasters::kMaxLights && tile.x1 - tile.x0 <= detail::kTileSize &&
-      tile.y1 - tile.y0 <= detail::kTileSize) {
+  if (path == TilePath::Casting) {
     render_tile_casting<Method, Lane, kLast>(scene, cam, settings, tile, listed, listed_count, rgb, shadow_rays);
     return;
   }
@@ -238,9 +262,9 @@ inline void render_tile(const detail::SceneView& scene, const detail::CameraFram
         continue;
       }
       HitPacket<Lane> hit = no_hit(ray);
-      if (use_tile_scene) {
+      if (path == TilePath::TileScene) {
         tile_scene_nearest<Method>(tile_scene, ray, hit);
-      } else if (culled) {
+      } else if (path == TilePath::Listed) {
         listed_shared_origin_nearest<Method>(scene, cam.spheres, listed, listed_count, ray, hit);
       } else {
         scene_shared_origin_nearest<Method>(scene, cam.spheres, ray, hit);
