@@ -191,23 +191,14 @@ Shares::Shares(uint64_t count, unsigned workers) : ranges_(new Range[workers]), 
   }
 }
 
-uint64_t Shares::take_front(unsigned s) {
+uint64_t Shares::take(unsigned s, bool front) {
   std::atomic<uint64_t>& span = ranges_[s].span;
   uint64_t v = span.load(std::memory_order_relaxed);
   for (;;) {
-    const uint64_t front = v & 0xffffffffu, back = v >> 32;
-    if (front >= back) return kNone;
-    if (span.compare_exchange_weak(v, v + 1, std::memory_order_relaxed)) return front;
-  }
-}
-
-uint64_t Shares::take_back(unsigned s) {
-  std::atomic<uint64_t>& span = ranges_[s].span;
-  uint64_t v = span.load(std::memory_order_relaxed);
-  for (;;) {
-    const uint64_t front = v & 0xffffffffu, back = v >> 32;
-    if (front >= back) return kNone;
-    if (span.compare_exchange_weak(v, v - (uint64_t(1) << 32), std::memory_order_relaxed)) return back - 1;
+    const uint64_t first = v & 0xffffffffu, end = v >> 32;
+    if (first >= end) return kNone;
+    const uint64_t rest = front ? v + 1 : v - (uint64_t(1) << 32);
+    if (span.compare_exchange_weak(v, rest, std::memory_order_relaxed)) return front ? first : end - 1;
   }
 }
 

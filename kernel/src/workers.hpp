@@ -36,12 +36,12 @@ class Shares {
   /// count < 2^32 (a render's runs, a stream's chunks); workers >= 1. Throws
   /// std::bad_alloc.
   Shares(uint64_t count, unsigned workers);
-  /// Worker w's part: calls take(i) for each item it gets.
-  template <class Take>
-  void run(unsigned w, Take&& take) {
-    for (uint64_t i; (i = take_front(w)) != kNone;) take(i);
+  /// Worker w's part: calls work(i) for each item it gets.
+  template <class Work>
+  void run(unsigned w, Work&& work) {
+    for (uint64_t i; (i = take(w, true)) != kNone;) work(i);
     for (unsigned k = 1; k < workers_; ++k)
-      for (uint64_t i; (i = take_back((w + k) % workers_)) != kNone;) take(i);
+      for (uint64_t i; (i = take((w + k) % workers_, false)) != kNone;) work(i);
   }
 
  private:
@@ -51,8 +51,8 @@ class Shares {
   struct alignas(64) Range {
     std::atomic<uint64_t> span{0};  ///< front in the low 32 bits, back in the high
   };
-  uint64_t take_front(unsigned s);
-  uint64_t take_back(unsigned s);
+  /// The next item of share s from its front or its back; kNone when empty.
+  uint64_t take(unsigned s, bool front);
 
   std::unique_ptr<Range[]> ranges_;
   unsigned workers_;
