@@ -1,6 +1,8 @@
 // numpy arguments as views the C++ API can read (see arrays.hpp).
 #include "arrays.hpp"
 
+#include <emmintrin.h>  // SSE2
+
 #include <cmath>
 #include <cstring>
 
@@ -9,7 +11,23 @@ namespace {
 
 void deinterleave(const float* __restrict xyz, std::size_t n, float* __restrict x, float* __restrict y,
                   float* __restrict z) {
-  for (std::size_t i = 0; i < n; ++i) {
+  std::size_t i = 0;
+  // Four rows at a time by SSE2 shuffles (in the x86-64 baseline the module
+  // is built for; g++ does not vectorise the stride-3 loop for it).
+  for (; i + 4 <= n; i += 4) {
+    const __m128 a = _mm_loadu_ps(xyz + 3 * i);      // x0 y0 z0 x1
+    const __m128 b = _mm_loadu_ps(xyz + 3 * i + 4);  // y1 z1 x2 y2
+    const __m128 c = _mm_loadu_ps(xyz + 3 * i + 8);  // z2 x3 y3 z3
+    const __m128 x23 = _mm_shuffle_ps(b, c, _MM_SHUFFLE(1, 1, 2, 2));  // x2 x2 x3 x3
+    const __m128 y01 = _mm_shuffle_ps(a, b, _MM_SHUFFLE(0, 0, 1, 1));  // y0 y0 y1 y1
+    const __m128 y23 = _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 2, 3, 3));  // y2 y2 y3 y3
+    const __m128 z01 = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 1, 2, 2));  // z0 z0 z1 z1
+    const __m128 z23 = _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 0, 0));  // z2 z2 z3 z3
+    _mm_storeu_ps(x + i, _mm_shuffle_ps(a, x23, _MM_SHUFFLE(2, 0, 3, 0)));
+    _mm_storeu_ps(y + i, _mm_shuffle_ps(y01, y23, _MM_SHUFFLE(2, 0, 2, 0)));
+    _mm_storeu_ps(z + i, _mm_shuffle_ps(z01, z23, _MM_SHUFFLE(2, 0, 2, 0)));
+  }
+  for (; i < n; ++i) {
     x[i] = xyz[3 * i];
     y[i] = xyz[3 * i + 1];
     z[i] = xyz[3 * i + 2];

@@ -3,6 +3,8 @@
 // AoS copy are made inside the chunk, with the GIL released.
 #include "streams.hpp"
 
+#include <emmintrin.h>  // SSE2
+
 #include <algorithm>
 #include <cstring>
 #include <limits>
@@ -66,7 +68,25 @@ struct Scratch {
 void interleave_normals(const float* __restrict x, const float* __restrict y, const float* __restrict z,
                         const int32_t* __restrict sphere, std::size_t n, float* __restrict xyz) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (std::size_t i = 0; i < n; ++i) {
+  std::size_t i = 0;
+  // Four rays at a time by SSE2 shuffles, as arrays.cpp's deinterleave.
+  const __m128 nan4 = _mm_set1_ps(nan);
+  for (; i + 4 <= n; i += 4) {
+    const __m128 hit = _mm_castsi128_ps(
+        _mm_cmpgt_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(sphere + i)), _mm_set1_epi32(-1)));
+    auto or_nan = [&](const float* v) { return _mm_or_ps(_mm_and_ps(hit, _mm_loadu_ps(v + i)), _mm_andnot_ps(hit, nan4)); };
+    const __m128 vx = or_nan(x), vy = or_nan(y), vz = or_nan(z);
+    const __m128 xy01 = _mm_unpacklo_ps(vx, vy);                          // x0 y0 x1 y1
+    const __m128 xy23 = _mm_unpackhi_ps(vx, vy);                          // x2 y2 x3 y3
+    const __m128 zx = _mm_shuffle_ps(vz, xy01, _MM_SHUFFLE(2, 2, 0, 0));   // z0 z0 x1 x1
+    const __m128 yz = _mm_shuffle_ps(xy01, vz, _MM_SHUFFLE(1, 1, 3, 3));   // y1 y1 z1 z1
+    const __m128 zx3 = _mm_shuffle_ps(vz, xy23, _MM_SHUFFLE(2, 2, 2, 2));  // z2 z2 x3 x3
+    const __m128 yz3 = _mm_shuffle_ps(xy23, vz, _MM_SHUFFLE(3, 3, 3, 3));  // y3 y3 z3 z3
+    _mm_storeu_ps(xyz + 3 * i, _mm_shuffle_ps(xy01, zx, _MM_SHUFFLE(2, 0, 1, 0)));     // x0 y0 z0 x1
+    _mm_storeu_ps(xyz + 3 * i + 4, _mm_shuffle_ps(yz, xy23, _MM_SHUFFLE(1, 0, 2, 0)));  // y1 z1 x2 y2
+    _mm_storeu_ps(xyz + 3 * i + 8, _mm_shuffle_ps(zx3, yz3, _MM_SHUFFLE(2, 0, 2, 0)));  // z2 x3 y3 z3
+  }
+  for (; i < n; ++i) {
     const bool hit = sphere[i] >= 0;
     xyz[3 * i] = hit ? x[i] : nan;
     xyz[3 * i + 1] = hit ? y[i] : nan;
