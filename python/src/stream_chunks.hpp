@@ -5,9 +5,9 @@
 // the library's one-thread call, so the gather runs on every core and no
 // copy of the whole stream is made (the library's threaded call would need
 // the whole stream as columns first). The workers are the library's pool,
-// which renders and the C++ stream calls use too. Every ray's result depends on that
-// ray alone, so the output is the same bits for any thread count and any
-// chunk order.
+// which renders and the C++ stream calls use too. Every ray's result
+// depends on that ray alone, so the output is the same bits for any thread
+// count and any chunk order.
 #pragma once
 
 #include <algorithm>
