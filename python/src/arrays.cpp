@@ -83,8 +83,8 @@ void Vec3Array::columns(std::size_t begin, std::size_t n, float* scratch, const 
   float* z = scratch + 2 * n;
   const char* row = data_ + ptrdiff_t(begin) * stride_row_;
   if (stride_col_ == ptrdiff_t(sizeof(float)) && stride_row_ == ptrdiff_t(3 * sizeof(float))) {
-    // Packed AoS (the C-contiguous case): one transposing loop the compiler
-    // vectorises (the scratch never overlaps the caller's array).
+    // Packed AoS (the C-contiguous case): deinterleave's shuffles (the
+    // scratch never overlaps the caller's array).
     deinterleave(reinterpret_cast<const float*>(row), n, x, y, z);
   } else {
     for (std::size_t i = 0; i < n; ++i, row += stride_row_) {
