@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <new>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -122,11 +124,17 @@ Status render_stages(const Scene& scene, const Camera& camera, const RenderOptio
   // worker renders mostly the same bands, which stay in its core's caches.
   // Every pixel is computed by the same code whichever thread takes its
   // tile, so the image does not depend on the thread count or the order.
-  detail::Shares shares(run_count, threads);
-  std::vector<uint64_t> shadow_rays(threads, 0);
+  std::optional<detail::Shares> shares;
+  std::vector<uint64_t> shadow_rays;
+  try {
+    shares.emplace(run_count, threads);
+    shadow_rays.assign(threads, 0);
+  } catch (const std::bad_alloc&) {
+    return {StatusCode::OutOfMemory, "render: out of memory for the workers' shares"};
+  }
   auto worker = [&](unsigned w) {
     uint64_t local = 0;  // one write to the shared counts at the end, for the same reason
-    shares.run(w, [&](uint64_t r) {
+    shares->run(w, [&](uint64_t r) {
       for (uint64_t t = r * run; t < std::min(tile_count, (r + 1) * run); ++t) {
         const uint32_t tx = uint32_t(t % tiles_x), ty = uint32_t(t / tiles_x);
         const detail::TileRect tile{tx * detail::kTileSize, ty * detail::kTileSize,

@@ -2,6 +2,8 @@
 #include "chunks.hpp"
 
 #include <algorithm>
+#include <new>
+#include <optional>
 #include <thread>
 
 #include "../workers.hpp"
@@ -16,15 +18,20 @@ unsigned stream_threads(std::size_t count, unsigned threads) {
 
 void for_stream_chunks(std::size_t count, unsigned threads,
                        const std::function<void(std::size_t, std::size_t, unsigned)>& trace) {
-  if (threads <= 1) {
+  auto on_one_thread = [&] {
     for (std::size_t b = 0; b < count; b += kStreamChunkRays) trace(b, std::min(count, b + kStreamChunkRays), 0);
-    return;
-  }
+  };
+  if (threads <= 1) return on_one_thread();
   // Home shares (workers.hpp): a caller that traces the same stream again
   // finds each chunk's rays and hits in the caches of the core that had them.
-  Shares shares((count + kStreamChunkRays - 1) / kStreamChunkRays, threads);
+  std::optional<Shares> shares;
+  try {
+    shares.emplace((count + kStreamChunkRays - 1) / kStreamChunkRays, threads);
+  } catch (const std::bad_alloc&) {
+    return on_one_thread();  // no memory for the shares: the same answers, on this thread
+  }
   run_workers(threads, [&](unsigned worker) {
-    shares.run(worker, [&](uint64_t c) {
+    shares->run(worker, [&](uint64_t c) {
       const std::size_t b = std::size_t(c) * kStreamChunkRays;
       trace(b, std::min(count, b + kStreamChunkRays), worker);
     });

@@ -1,6 +1,7 @@
 // How a ray stream is cut up for the worker threads: fixed-size chunks of
-// consecutive rays, handed out one at a time, so every ray is traced exactly
-// once and its answer does not depend on which thread took its chunk.
+// consecutive rays, handed out one at a time in home shares (workers.hpp),
+// so every ray is traced exactly once and its answer does not depend on
+// which thread took its chunk.
 #pragma once
 
 #include <cstddef>
