@@ -16,7 +16,7 @@ namespace raypack::detail {
 /// max_workers()): the caller
 /// runs worker 0, the pool's threads the others. Workers that have not
 /// started by the time worker 0 returns are not waited for (work handed out
-/// through a shared counter is done by those that came). Returns once every
+/// in Shares is done by those that came). Returns once every
 /// call that started has returned. `work` must not throw.
 ///
 /// Safe from any thread: a second caller while the pool is busy, or a call
