@@ -19,8 +19,8 @@ pybind11_add_module(raypack_python MODULE NO_EXTRAS
   src/errors.cpp
   src/streams.cpp)
 target_link_libraries(raypack_python PRIVATE raypack::raypack Threads::Threads)
-# stream_chunks.hpp runs its chunks on the library's worker pool and home
-# shares (kernel/src/workers.hpp: internal, exported from the shared library,
+# stream_chunks.hpp runs its chunks through the library's chunk driver
+# (kernel/src/stream/chunks.hpp: internal, exported from the shared library,
 # linked into a static one).
 target_include_directories(raypack_python PRIVATE ${raypack_SOURCE_DIR}/kernel/src)
 target_compile_options(raypack_python PRIVATE -Wall -Wextra)

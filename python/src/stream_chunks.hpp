@@ -4,35 +4,27 @@
 // worker gathers one chunk into SoA scratch of its own and traces it with
 // the library's one-thread call, so the gather runs on every core and no
 // copy of the whole stream is made (the library's threaded call would need
-// the whole stream as columns first). The workers are the library's pool,
-// which renders and the C++ stream calls use too. Every ray's result
-// depends on that ray alone, so the output is the same bits for any thread
-// count and any chunk order.
+// the whole stream as columns first). The chunks and their workers are the
+// library's own (kernel/src/stream/chunks.hpp), as the C++ stream calls'.
+// Every ray's result depends on that ray alone, so the output is the same
+// bits for any thread count and any chunk order.
 #pragma once
 
-#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <mutex>
 #include <new>
-#include <thread>
+#include <vector>
 
 #include <raypack/raypack.hpp>
 
-#include "workers.hpp"  // the library's worker pool and home shares (kernel/src)
+#include "stream/chunks.hpp"  // the library's chunk driver (kernel/src)
 
 namespace raypack::python {
 
-/// Rays per chunk: the SoA scratch of one chunk (eleven floats a ray) stays
-/// in a core's L2 cache, and a stream still splits into many chunks.
-inline constexpr std::size_t kChunkRays = 4096;
-
-/// threads 0: every core.
-inline unsigned thread_count(unsigned threads) {
-  if (threads != 0) return threads;
-  const unsigned cores = std::thread::hardware_concurrency();
-  return cores == 0 ? 1 : cores;
-}
+/// Rays per chunk, the library's: the SoA scratch of one chunk (thirteen
+/// floats a ray) stays in a core's L2 cache.
+inline constexpr std::size_t kChunkRays = detail::kStreamChunkRays;
 
 /// The failure of the lowest failing chunk, and that chunk's first ray.
 struct ChunkFailure {
@@ -40,49 +32,43 @@ struct ChunkFailure {
   std::size_t begin = 0;
 };
 
-/// Runs trace(scratch, begin, end) -> Status over [0, count) in chunks of at
-/// most kChunkRays, on `threads` of the library's pool workers (0: every
-/// core; the calling thread is one of them), each with a Scratch of its own.
-/// Chunks are handed out in the library's home shares (detail::Shares), so
-/// a core traces mostly the same chunks call after call and finds their
-/// output lines in its own cache. After a failure no chunk above it starts,
-/// and every chunk below it still runs, so the failure reported is the
-/// first in the stream whatever the thread count.
+/// Runs trace(scratch, begin, end) -> Status over [0, count) in the library's
+/// chunks (detail::for_stream_chunks: the worker pool, home shares, threads 0
+/// for every core, the calling thread one of the workers), each worker with
+/// a Scratch of its own. After a failure no chunk above it starts, and every
+/// chunk below it still runs, so the failure reported is the first in the
+/// stream whatever the thread count.
 template <class Scratch, class Trace>
 ChunkFailure trace_in_chunks(std::size_t count, unsigned threads, const Trace& trace) {
-  const std::size_t chunks = (count + kChunkRays - 1) / kChunkRays;
-  const unsigned workers = unsigned(std::min<std::size_t>(
-      {thread_count(threads), std::max<std::size_t>(chunks, 1), detail::max_workers()}));
-  std::atomic<std::size_t> first_failed{chunks};
+  const unsigned workers = detail::stream_threads(count, threads);
+  std::atomic<std::size_t> first_failed{count};  // begin of the lowest failing chunk
   std::mutex failure_lock;
   ChunkFailure failure;
 
-  auto fail = [&](std::size_t chunk, Status status) {
+  auto fail = [&](std::size_t begin, Status status) {
     std::lock_guard<std::mutex> lock(failure_lock);
-    if (chunk < first_failed.load()) {
+    if (begin < first_failed.load()) {
       failure.status = std::move(status);
-      failure.begin = chunk * kChunkRays;
-      first_failed.store(chunk);
+      failure.begin = begin;
+      first_failed.store(begin);
     }
   };
+  std::vector<Scratch> scratch;
   try {
-    detail::Shares shares(chunks, workers);
-    detail::run_workers(workers, [&](unsigned w) {
-      try {
-        Scratch scratch;
-        shares.run(w, [&](uint64_t c) {
-          if (c >= first_failed.load()) return;
-          const std::size_t begin = std::size_t(c) * kChunkRays;
-          Status s = trace(scratch, begin, std::min(count, begin + kChunkRays));
-          if (!s.ok()) fail(std::size_t(c), std::move(s));
-        });
-      } catch (const std::bad_alloc&) {
-        fail(0, {StatusCode::OutOfMemory, "out of memory for the ray chunks' scratch"});
-      }
-    });
+    scratch.resize(workers);
   } catch (const std::bad_alloc&) {
-    fail(0, {StatusCode::OutOfMemory, "out of memory for the ray chunks' shares"});
+    return {{StatusCode::OutOfMemory, "out of memory for the ray chunks' scratch"}};
   }
+  // The callback must not throw (for_stream_chunks).
+  detail::for_stream_chunks(count, workers, [&](std::size_t begin, std::size_t end, unsigned w) {
+    if (begin >= first_failed.load()) return;
+    try {
+      Status s = trace(scratch[w], begin, end);
+      if (!s.ok()) fail(begin, std::move(s));
+    } catch (const std::bad_alloc&) {
+      fail(0, {StatusCode::OutOfMemory, "out of memory for the ray chunks' scratch"});
+    }
+  });
   return failure;
 }
 
