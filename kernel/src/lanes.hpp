@@ -69,6 +69,23 @@ inline Lane load(const float* p) {
 template <class A>
 inline void store(const xsimd::batch<float, A>& v, float* p) { v.store_unaligned(p); }
 
+/// The first n floats at p (0 < n < the width) and `fill` in the other
+/// lanes, by a masked load: nothing past p[n - 1] is read, and no scalar
+/// stores feed a wide load (which would stall store forwarding).
+template <class Lane>
+inline Lane load_partial(const float* p, std::size_t n, float fill) {
+  if constexpr (std::is_same_v<Lane, float>) {
+    return n != 0 ? *p : fill;
+  } else if constexpr (kWidth<Lane> == 16) {
+    return _mm512_mask_loadu_ps(_mm512_set1_ps(fill), __mmask16((1u << n) - 1u), p);
+  } else {
+    static_assert(kWidth<Lane> == 8, "a width without a masked load");
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256i inside = _mm256_cmpgt_epi32(_mm256_set1_epi32(int(n)), lane);
+    return _mm256_blendv_ps(_mm256_set1_ps(fill), _mm256_maskload_ps(p, inside), _mm256_castsi256_ps(inside));
+  }
+}
+
 // --- sphere ids carried as int32 bit patterns in float lanes ------------------
 // Selecting on bit patterns is exact, and it keeps one mask type for t and id.
 inline float id_bits(int32_t id) {

@@ -137,12 +137,15 @@ TEST_P(AccuracyOnIsa, StableStreamsBeatEmbreesBoundsOnEveryCase) {
   // median of 0.72 and a worst p99 of 4.05 there). The float t errs by
   // about an ulp where f = o - c rounds (far spheres: medians 0.4 to 1.1
   // before) and by many ulps near tangency once the direction is normalised
-  // in float (tangent_64/scaled: p99 23.6 before); every hit's t now comes
-  // from the double root on the caller's own ray (kernel/src/refine.hpp).
+  // in float (tangent_64/scaled: p99 23.6 before); every hit's t is now
+  // refined in double on the caller's own ray (kernel/src/refine.hpp): a
+  // Newton step, or the full root where one step may fall short. Each of
+  // the three guards sending lanes to the full root (grazing, near the
+  // surface, over 1024 radii) is needed for the maximum below.
   for (const CaseResult& r : results(Method::Stable, GetParam())) {
     EXPECT_LE(spread_of(r.t_ulps).median, 0.5) << r.case_name;
     EXPECT_LE(spread_of(r.t_ulps).p99, 2.0) << r.case_name;
-    // Measured: the double root rounded once, at most half an ulp and a hair.
+    // Measured: the refined t rounded once, at most half an ulp and a hair.
     EXPECT_LE(spread_of(r.t_ulps).max, 0.5 + 1e-6) << r.case_name;
   }
 }

@@ -16,8 +16,8 @@ namespace raypack::RAYPACK_ISA {
 struct StableMethod {
   /// The shared-origin sphere skip (intersect.hpp) is conservative for this method.
   static constexpr bool kSharedOriginFilter = true;
-  /// Ray streams take the t of its hits from the double root on the caller's
-  /// ray (refine.hpp, after the nearest hit in stream_kernels.hpp).
+  /// Ray streams refine the t of its hits in double on the caller's ray
+  /// (refine.hpp, after the nearest hit in stream_kernels.hpp).
   static constexpr bool kRefinesInDouble = true;
   /// Ray streams trace the unit-direction packet (stream_kernels.hpp).
   static constexpr bool kTracesCallerRay = false;
