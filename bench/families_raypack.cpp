@@ -69,9 +69,10 @@ void bm_render(benchmark::State& state, std::string scene_name, Isa isa, Method 
   label_reference(state, s.reference_accel);
   // What Accel::Auto looks at in this scene, and what it picks here.
   SceneShape shape;
-  if (scene_shape(s.scene, isa, &shape).ok()) {
+  if (scene_shape(s.scene, isa, &shape, &cam).ok()) {
     state.counters["huge_spheres"] = double(shape.huge_spheres);
     state.counters["grid_longest_list"] = double(shape.grid_longest_list);
+    state.counters["listed_per_tile"] = shape.listed_per_tile;
     state.counters["auto_uses_bvh"] = shape.render_uses_bvh ? 1.0 : 0.0;
   }
 }

@@ -26,6 +26,7 @@ add_library(raypack ${RAYPACK_LIBRARY_TYPE}
   src/bvh/huge.cpp
   src/shadow/grid.cpp
   src/render.cpp
+  src/auto_accel.cpp
   src/shared_origin.cpp
   src/stream.cpp
   src/stream/chunks.cpp

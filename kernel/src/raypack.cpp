@@ -3,6 +3,7 @@
 
 #include <xsimd/config/xsimd_config.hpp>
 
+#include "auto_accel.hpp"
 #include "bvh/bvh.hpp"
 #include "scene.hpp"
 
@@ -66,7 +67,7 @@ Isa resolved(Isa isa) {
 std::size_t bvh_crossover(Isa isa) { return detail::crossover_for(resolved(isa), detail::Workload::Render); }
 std::size_t bvh_stream_crossover(Isa isa) { return detail::crossover_for(resolved(isa), detail::Workload::Stream); }
 
-Status scene_shape(const Scene& scene, Isa isa, SceneShape* shape) {
+Status scene_shape(const Scene& scene, Isa isa, SceneShape* shape, const Camera* camera) {
   if (shape == nullptr) return {StatusCode::InvalidArgument, "scene_shape: shape is null"};
   if (!scene.committed()) return {StatusCode::NotCommitted, "scene_shape: scene is not committed"};
   const detail::SceneData& d = scene.data();
@@ -89,7 +90,14 @@ Status scene_shape(const Scene& scene, Isa isa, SceneShape* shape) {
   }
   s.grid_mean_list = filled != 0 ? double(listed) / double(filled) : 0.0;
   const Isa on = resolved(isa);
-  s.render_uses_bvh = d.bvh && detail::uses_bvh(Accel::Auto, d.sphere_count, d.huge.size(), on, detail::Workload::Render);
+  if (camera != nullptr) {
+    detail::CameraFrame frame;
+    if (Status bad = detail::make_camera_frame(*camera, &frame); !bad.ok()) return bad;
+    s.listed_per_tile = detail::listed_per_tile(d, frame);
+    s.render_uses_bvh = detail::render_uses_bvh(Accel::Auto, d, frame, on);
+  } else {
+    s.render_uses_bvh = d.bvh && detail::uses_bvh(Accel::Auto, d.sphere_count, d.huge.size(), on, detail::Workload::Render);
+  }
   s.stream_uses_bvh = d.bvh && detail::uses_bvh(Accel::Auto, d.sphere_count, d.huge.size(), on, detail::Workload::Stream);
   *shape = s;
   return {};

@@ -11,6 +11,7 @@
 
 #include "dispatch.hpp"
 #include "isa/profile_kernels.hpp"
+#include "auto_accel.hpp"
 #include "camera_frame.hpp"
 #include "render_settings.hpp"
 #include "shared_origin.hpp"
@@ -88,7 +89,8 @@ Status render_stages(const Scene& scene, const Camera& camera, const RenderOptio
       last == RenderStage::Store ? k.render_tile : detail::profile_kernels(isa).cut[int(last)];
   if (int(options.accel) < 0 || int(options.accel) > int(Accel::Bvh))
     return {StatusCode::InvalidArgument, "render: options.accel " + std::to_string(int(options.accel)) + " is unknown"};
-  const detail::SceneView view = detail::view_of(scene.data(), options.accel, isa, detail::Workload::Render);
+  const Accel accel = detail::render_uses_bvh(options.accel, scene.data(), frame, isa) ? Accel::Bvh : Accel::Brute;
+  const detail::SceneView view = detail::view_of(scene.data(), accel, isa, detail::Workload::Render);
   if (int(options.method) < 0 || int(options.method) > int(Method::Precise))
     return {StatusCode::InvalidArgument, "render: options.method " + std::to_string(int(options.method)) + " is unknown"};
   if (int(options.shading) < 0 || int(options.shading) > int(Shading::Facing))

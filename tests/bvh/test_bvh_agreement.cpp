@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "auto_accel.hpp"
 #include "bvh_rays.hpp"
+#include "camera_frame.hpp"
 #include "scene.hpp"
+#include "scenes/zoo_scenes.hpp"
 
 namespace raypack::testing {
 namespace {
@@ -72,6 +75,41 @@ TEST_P(BvhAgreement, AutoSwitchesToTheBvhJustAboveEachCrossover) {
       }
     }
     EXPECT_GT(hits, rays.size() / 4) << n << " spheres: the rays should hit something";
+  }
+}
+
+// Below the count crossover, Auto renders a view that is mostly sky through
+// the BVH: brute force would test every sphere against every tile to keep a
+// few of them (auto_accel.hpp). The zoo's clusters at 484 spheres are such a
+// view; the same spheres seen from close up, and random spheres, are not.
+TEST(AutoAccel, RendersAViewMostlyOfSkyThroughTheBvh) {
+  const tools::SceneDesc clusters = tools::clusters_scene(484, 1);
+  const Scene scene = scene_of(clusters);
+  Camera close = clusters.camera;
+  const Sphere& first = clusters.spheres[0];
+  for (int k = 0; k < 3; ++k) close.look_at[k] = first.center[k];
+  for (int k = 0; k < 3; ++k) close.pos[k] = first.center[k] + (k == 2 ? 4.f * first.radius : 0.f);
+  close.up[0] = 0.f, close.up[1] = 1.f, close.up[2] = 0.f;
+  const tools::SceneDesc random = tools::random_scene(484, 3);
+  const Scene random_scene = scene_of(random);
+  for (Isa isa : {Isa::Avx2, Isa::Avx512}) {
+    ASSERT_LT(clusters.spheres.size(), bvh_crossover(isa));
+    detail::CameraFrame far, near, spread;
+    ASSERT_TRUE(detail::make_camera_frame(clusters.camera, &far).ok());
+    ASSERT_TRUE(detail::make_camera_frame(close, &near).ok());
+    ASSERT_TRUE(detail::make_camera_frame(random.camera, &spread).ok());
+    EXPECT_GT(484.0, detail::kCullRatio * detail::listed_per_tile(scene.data(), far));
+    EXPECT_TRUE(detail::render_uses_bvh(Accel::Auto, scene.data(), far, isa)) << isa_name(isa);
+    EXPECT_FALSE(detail::render_uses_bvh(Accel::Brute, scene.data(), far, isa)) << isa_name(isa);
+    EXPECT_FALSE(detail::render_uses_bvh(Accel::Auto, scene.data(), near, isa)) << isa_name(isa) << " close up";
+    EXPECT_FALSE(detail::render_uses_bvh(Accel::Auto, random_scene.data(), spread, isa)) << isa_name(isa);
+    // The public shape reports the same.
+    SceneShape shape;
+    ASSERT_TRUE(scene_shape(scene, isa, &shape, &clusters.camera).ok());
+    EXPECT_TRUE(shape.render_uses_bvh);
+    EXPECT_GT(shape.listed_per_tile, 0.0);
+    ASSERT_TRUE(scene_shape(scene, isa, &shape).ok());
+    EXPECT_FALSE(shape.render_uses_bvh) << "without a view, the count alone";
   }
 }
 

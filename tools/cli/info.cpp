@@ -25,7 +25,7 @@ int print_shape(const std::string& path, const std::string& name) {
   }
   Scene scene;
   SceneShape shape;
-  if (Status s = build_scene(desc, &scene); !s.ok() || !(s = scene_shape(scene, Isa::Auto, &shape)).ok()) {
+  if (Status s = build_scene(desc, &scene); !s.ok() || !(s = scene_shape(scene, Isa::Auto, &shape, &desc.camera)).ok()) {
     std::fprintf(stderr, "raypack info: %s\n", s.message.c_str());
     return kExitBadInput;
   }
@@ -36,6 +36,10 @@ int print_shape(const std::string& path, const std::string& name) {
               shape.box_lo[2], shape.box_hi[0], shape.box_hi[1], shape.box_hi[2]);
   std::printf("  shadow grids: %zu cells, %.1f spheres per non-empty cell, at most %zu\n", shape.grid_cells,
               shape.grid_mean_list, shape.grid_longest_list);
+  std::printf("  the scene's view: brute force's tile culling keeps %.3g spheres a tile (auto: the BVH where the\n"
+              "    spheres besides the huge outnumber that over 1000 to one: %.0f)\n",
+              shape.listed_per_tile,
+              shape.listed_per_tile > 0 ? double(shape.spheres - shape.huge_spheres) / shape.listed_per_tile : 0.0);
   std::printf("  accel auto: renders %s, ray streams %s (%zu spheres besides the huge against %zu and %zu)\n",
               shape.render_uses_bvh ? "bvh" : "brute", shape.stream_uses_bvh ? "bvh" : "brute",
               shape.spheres - shape.huge_spheres, bvh_crossover(), bvh_stream_crossover());

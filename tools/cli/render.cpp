@@ -27,7 +27,7 @@ void render_usage(FILE* out) {
                "  --method M           stable|naive|geometric|precise (default stable)\n"
                "  --shading S          lambert|facing (default lambert)\n"
                "  --no-shadows         no occlusion rays\n"
-               "  --accel A            brute|bvh|auto (default auto: BVH above a measured sphere count)\n"
+               "  --accel A            brute|bvh|auto (default auto: BVH above a measured sphere count or for a view mostly of sky)\n"
                "  --threads N          worker threads (default 0: all cores)\n"
                "  --repeat N           render N times, report the median time (default 1)\n"
                "  --seed S             seed of random-N and points-N (default 1)\n",

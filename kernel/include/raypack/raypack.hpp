@@ -227,7 +227,8 @@ std::size_t bvh_stream_crossover(Isa isa = Isa::Auto);
 /// (docs/mixed-scales.md). Huge spheres (radius over 64 times the typical
 /// one, at most 8 of them) stay out of the BVH's tree and the shadow grids'
 /// cells and are tested on their own; Auto compares the other spheres'
-/// count with the crossover.
+/// count with the crossover, and for a render below it, how many spheres
+/// brute force's tile culling would test per sphere it keeps.
 struct SceneShape {
   std::size_t spheres = 0;
   std::size_t huge_spheres = 0;
@@ -238,11 +239,17 @@ struct SceneShape {
   std::size_t grid_cells = 0;        ///< the shadow grids' cells, all lights together
   std::size_t grid_longest_list = 0; ///< the most spheres one cell lists
   double grid_mean_list = 0.0;       ///< spheres listed per non-empty cell
-  bool render_uses_bvh = false;      ///< Auto's choice for renders on the given ISA
+  /// With a camera: the spheres brute force's tile culling keeps per 16x16
+  /// tile of that view, on average over the image. Where the spheres
+  /// besides the huge ones outnumber it over 1,000 to one (a view mostly of
+  /// sky), Auto renders through the BVH whatever the count.
+  double listed_per_tile = 0.0;
+  bool render_uses_bvh = false;      ///< Auto's choice for renders on the given ISA (of the view, if given)
   bool stream_uses_bvh = false;      ///< and for ray streams
 };
-/// The shape of a committed scene on `isa` (Auto: the path Auto picks).
-Status scene_shape(const Scene& scene, Isa isa, SceneShape* shape);
+/// The shape of a committed scene on `isa` (Auto: the path Auto picks), and
+/// with a camera (may be null), of that view.
+Status scene_shape(const Scene& scene, Isa isa, SceneShape* shape, const Camera* camera = nullptr);
 
 const char* version();
 const char* xsimd_version();
