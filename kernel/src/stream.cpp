@@ -120,7 +120,7 @@ Status intersect(const Scene& scene, const Options& options, std::size_t count, 
   const detail::IsaKernels& k = detail::kernels(chosen);
   detail::for_stream_chunks(count, detail::stream_threads(count, options.threads),
                             [&](std::size_t b, std::size_t e, unsigned) {
-                              k.stream_nearest(view, method, shared, b, e, rays, hits);
+                              k.stream_nearest(view, method, shared_origin, shared, b, e, rays, hits);
                             });
   return {};
 }

@@ -10,20 +10,25 @@
 #include <limits>
 
 #include "accel.hpp"
+#include "bvh/tile_scene.hpp"
 #include "methods/precise_rounding.hpp"
 #include "refine.hpp"
 #include "shared_origin.hpp"
+#include "stream_groups.hpp"
 
 namespace raypack::RAYPACK_ISA {
 
-/// `shared` is null, or holds the spheres seen from the origin every ray of
-/// the stream starts at (brute force then skips spheres as for camera rays).
-/// Methods with kTracesCallerRay trace the caller packet and report its
-/// correctly rounded t; the others trace the unit packet, and those with
-/// kRefinesInDouble then refine their hits' t on the caller's ray.
+/// Rays [begin, end), packet by packet. `tile` is null or the spheres all
+/// these rays can reach from their one origin (stream_groups.hpp), `shared`
+/// null or the spheres seen from the origin every ray of the stream starts
+/// at (brute force then skips spheres as for camera rays). Methods with
+/// kTracesCallerRay trace the caller packet and report its correctly rounded
+/// t; the others trace the unit packet, and those with kRefinesInDouble then
+/// refine their hits' t on the caller's ray.
 template <class Method, class Lane>
-inline void stream_nearest(const detail::SceneView& scene, const detail::SharedOriginSpheres* shared,
-                           std::size_t begin, std::size_t end, const RayStream& rays, const HitStream& hits) {
+inline void stream_nearest_packets(const detail::SceneView& scene, const TileScene* tile,
+                                   const detail::SharedOriginSpheres* shared, std::size_t begin, std::size_t end,
+                                   const RayStream& rays, const HitStream& hits) {
   constexpr std::size_t W = kWidth<Lane>;
   constexpr bool kCaller = Method::kTracesCallerRay;
   const Lane inf(std::numeric_limits<float>::infinity());
@@ -34,7 +39,11 @@ inline void stream_nearest(const detail::SceneView& scene, const detail::SharedO
     if constexpr (kCaller) caller = caller_packet(packet);
     const RayPacket<Lane>& ray = kCaller ? caller.ray : packet.unit;
     HitPacket<Lane> hit = no_hit(ray);
-    if (shared != nullptr && (!kCaller || caller_directions_unit(packet, caller))) {
+    // The shared-origin filters assume unit directions (intersect.hpp).
+    const bool unit = !kCaller || caller_directions_unit(packet, caller);
+    if (tile != nullptr && unit) {
+      tile_scene_nearest<Method>(*tile, ray, hit);
+    } else if (shared != nullptr && unit) {
       scene_shared_origin_nearest<Method>(scene, *shared, ray, hit);
     } else {
       scene_nearest<Method>(scene, ray, hit);
@@ -68,6 +77,38 @@ inline void stream_nearest(const detail::SceneView& scene, const detail::SharedO
       store_stream(ng.y, hits.ng_y, i, n);
       store_stream(ng.z, hits.ng_z, i, n);
     }
+  }
+}
+
+/// Rays [begin, end), all from ray `begin`'s origin, through the BVH in
+/// groups, each over the spheres its pyramid reaches (stream_groups.hpp);
+/// a group whose pyramid is too wide or lists too many goes packet by packet
+/// through the tree. Out of line: its sphere list stays off the stack of
+/// the other streams.
+template <class Method, class Lane>
+__attribute__((noinline)) void stream_nearest_groups(const detail::SceneView& scene, std::size_t begin,
+                                                     std::size_t end, const RayStream& rays, const HitStream& hits) {
+  static_assert(kStreamGroupRays % kWidth<Lane> == 0, "groups of whole packets");
+  const float origin[3] = {rays.org_x[begin], rays.org_y[begin], rays.org_z[begin]};
+  TileScene tile;
+  for (std::size_t g = begin; g < end; g += kStreamGroupRays) {
+    const std::size_t group_end = std::min(end, g + kStreamGroupRays);
+    const TilePlanes planes = group_planes<Method, Lane>(rays, g, group_end);
+    const bool listed = planes.valid && bvh_tile_scene<Method, Lane>(*scene.bvh, origin, planes, tile);
+    stream_nearest_packets<Method, Lane>(scene, listed ? &tile : nullptr, nullptr, g, group_end, rays, hits);
+  }
+}
+
+/// Nearest hits of rays [begin, end). `one_origin`: every ray of the stream
+/// starts at one origin (through the BVH: stream_nearest_groups). `shared`:
+/// as for stream_nearest_packets.
+template <class Method, class Lane>
+inline void stream_nearest(const detail::SceneView& scene, bool one_origin, const detail::SharedOriginSpheres* shared,
+                           std::size_t begin, std::size_t end, const RayStream& rays, const HitStream& hits) {
+  if (one_origin && scene.bvh != nullptr && end - begin >= kStreamGroupRays) {
+    stream_nearest_groups<Method, Lane>(scene, begin, end, rays, hits);
+  } else {
+    stream_nearest_packets<Method, Lane>(scene, nullptr, shared, begin, end, rays, hits);
   }
 }
 

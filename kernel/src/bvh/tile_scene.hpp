@@ -41,11 +41,9 @@ struct TileScene {
 /// origin, which bounds |c - o|_1 + r for every sphere inside, and to each
 /// sphere's own |c - o|_1 + r (as tile_spheres does).
 template <class Method, class Lane>
-inline bool bvh_tile_scene(const detail::Bvh& bvh, const detail::CameraFrame& cam, const TilePlanes& p,
-                           TileScene& out) {
+inline bool bvh_tile_scene(const detail::Bvh& bvh, const float (&o)[3], const TilePlanes& p, TileScene& out) {
   using C = ChildLane<Lane>;
   constexpr uint32_t CW = uint32_t(kWidth<C>);
-  const float* o = cam.origin;
   // Rows picking, per plane and axis, the box corner farthest along the normal.
   uint32_t far_row[4][3];
   for (int j = 0; j < 4; ++j) {

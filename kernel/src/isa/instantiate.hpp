@@ -34,9 +34,12 @@ void render_tile_entry(const detail::SceneView& scene, const detail::CameraFrame
 }
 
 template <class Lane>
-void intersect_entry(const detail::SceneView& scene, Method method, const detail::SharedOriginSpheres* shared,
-                     std::size_t begin, std::size_t end, const RayStream& rays, const HitStream& hits) {
-  with_method(method, [&](auto m) { stream_nearest<decltype(m), Lane>(scene, shared, begin, end, rays, hits); });
+void intersect_entry(const detail::SceneView& scene, Method method, bool one_origin,
+                     const detail::SharedOriginSpheres* shared, std::size_t begin, std::size_t end,
+                     const RayStream& rays, const HitStream& hits) {
+  with_method(method, [&](auto m) {
+    stream_nearest<decltype(m), Lane>(scene, one_origin, shared, begin, end, rays, hits);
+  });
 }
 
 template <class Lane>

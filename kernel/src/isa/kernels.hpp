@@ -20,10 +20,11 @@ struct IsaKernels {
   void (*render_tile)(const SceneView& scene, const CameraFrame& camera,
                       const RenderSettings& settings, const TileRect& tile, float* rgb,
                       uint64_t* shadow_rays);
-  /// Nearest hits of rays [begin, end) of a validated stream; `shared` is null
-  /// or the spheres seen from the one origin all these rays start at.
-  void (*stream_nearest)(const SceneView& scene, Method method, const SharedOriginSpheres* shared,
-                           std::size_t begin, std::size_t end, const RayStream& rays, const HitStream& hits);
+  /// Nearest hits of rays [begin, end) of a validated stream; `one_origin`:
+  /// the stream's rays all start at one origin, and `shared` is null or the
+  /// spheres seen from it (brute force).
+  void (*stream_nearest)(const SceneView& scene, Method method, bool one_origin, const SharedOriginSpheres* shared,
+                         std::size_t begin, std::size_t end, const RayStream& rays, const HitStream& hits);
   /// Index of the first ray of the stream the API must refuse (count if none),
   /// and whether all rays share ray 0's origin. Pointers are not null.
   std::size_t (*first_invalid_ray)(std::size_t count, const RayStream& rays, bool* shared_origin);
