@@ -48,7 +48,7 @@ double listed_per_tile(const SceneData& d, const CameraFrame& frame) {
     const double spread = r / (s - r);  // the rectangle's half size, as a tangent
     const double x0 = std::max(0.0, x - spread / per_px_x), x1 = std::min(w, x + spread / per_px_x);
     const double y0 = std::max(0.0, y - spread / per_px_y), y1 = std::min(h, y + spread / per_px_y);
-    if (!(x0 < x1 && y0 < y1)) continue;  // off screen (or NaN)
+    if (!(x0 < x1 && y0 < y1)) continue;  // off screen
     const double tx = std::floor((x1 - 1e-9) / kTileSize) - std::floor(x0 / kTileSize) + 1;
     const double ty = std::floor((y1 - 1e-9) / kTileSize) - std::floor(y0 / kTileSize) + 1;
     listed += tx * ty;
