@@ -20,11 +20,10 @@ double listed_per_tile(const SceneData& d, const CameraFrame& frame);
 
 /// Below the count crossover, Auto renders through the BVH where brute
 /// force's culling would test more than this many spheres per sphere it
-/// keeps (the spheres besides the huge ones over listed_per_tile). Measured
-/// (docs/mixed-scales.md): the zoo's clusters render faster through the BVH
-/// from 128 spheres (ratio 1,900) and lines from 484 (1,357); lines at 256
-/// (909) and the random, overlapping, ground-and-spheres, planet and radii
-/// scenes below the crossover (under 600) are faster by brute force.
+/// keeps (the spheres besides the huge ones over listed_per_tile). Set
+/// between the zoo's views that render faster through the BVH below the
+/// crossover and those that render faster by brute force, on both SIMD
+/// paths (the table is in docs/mixed-scales.md).
 inline constexpr double kCullRatio = 1000.0;
 
 /// Whether a render with `accel` on `isa` of this view uses the BVH.
