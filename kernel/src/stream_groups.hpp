@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <limits>
 
+#include "basis.hpp"
 #include "bvh/margin.hpp"
 #include "bvh/reduce.hpp"
 #include "lanes.hpp"
@@ -41,8 +42,7 @@ inline TilePlanes group_planes(const RayStream& rays, std::size_t begin, std::si
   TilePlanes p;
   p.valid = false;
   p.slack = float(2.0 * double(BvhMargin<Method>::kRelative) + 0x1p-18);
-  // The axis and an orthonormal pair u, v across it (from the coordinate
-  // axis farthest from it), in double.
+  // The axis and an orthonormal pair u, v across it, in double.
   double a[3];
   {
     const std::size_t last = end - 1;
@@ -55,15 +55,8 @@ inline TilePlanes group_planes(const RayStream& rays, std::size_t begin, std::si
     if (!(len > 0.5 && len < std::numeric_limits<double>::infinity())) return p;
     for (double& x : a) x /= len;
   }
-  int k0 = 0;
-  for (int k = 1; k < 3; ++k)
-    if (std::fabs(a[k]) < std::fabs(a[k0])) k0 = k;
-  double e[3] = {0.0, 0.0, 0.0};
-  e[k0] = 1.0;
-  double u[3] = {a[1] * e[2] - a[2] * e[1], a[2] * e[0] - a[0] * e[2], a[0] * e[1] - a[1] * e[0]};
-  const double ul = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-  for (double& x : u) x /= ul;
-  const double v[3] = {a[1] * u[2] - a[2] * u[1], a[2] * u[0] - a[0] * u[2], a[0] * u[1] - a[1] * u[0]};
+  double u[3], v[3];
+  detail::basis_across(a, u, v);
   // Each direction's slopes s = w·d / a·d across the axis, bounded a packet
   // at a time (the tail packet's spare lanes take the axis: slope 0).
   const Vec3<Lane> fa = {Lane(float(a[0])), Lane(float(a[1])), Lane(float(a[2]))};

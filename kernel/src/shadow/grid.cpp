@@ -9,6 +9,8 @@
 #include <cmath>
 #include <limits>
 
+#include "../basis.hpp"
+
 namespace raypack::detail {
 namespace {
 
@@ -34,15 +36,8 @@ ShadowGrid build_one(const BvhLeafSpheres& leaves, std::size_t tree_count, const
   double d[3] = {to_light[0], to_light[1], to_light[2]};
   const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
   for (double& c : d) c /= len;
-  int least = 0;
-  for (int k = 1; k < 3; ++k)
-    if (std::fabs(d[k]) < std::fabs(d[least])) least = k;
-  double a[3] = {0, 0, 0};
-  a[least] = 1.0;
-  double e1[3] = {d[1] * a[2] - d[2] * a[1], d[2] * a[0] - d[0] * a[2], d[0] * a[1] - d[1] * a[0]};
-  const double l1 = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
-  for (double& c : e1) c /= l1;
-  const double e2[3] = {d[1] * e1[2] - d[2] * e1[1], d[2] * e1[0] - d[0] * e1[2], d[0] * e1[1] - d[1] * e1[0]};
+  double e1[3], e2[3];
+  basis_across(d, e1, e2);
   for (int k = 0; k < 3; ++k) g.e1[k] = e1[k], g.e2[k] = e2[k];
 
   // The margin: the method's error bound for any origin in the (slightly
