@@ -39,11 +39,13 @@ inline void stream_nearest_packets(const detail::SceneView& scene, const TileSce
     if constexpr (kCaller) caller = caller_packet(packet);
     const RayPacket<Lane>& ray = kCaller ? caller.ray : packet.unit;
     HitPacket<Lane> hit = no_hit(ray);
-    // The shared-origin filters assume unit directions (intersect.hpp).
-    const bool unit = !kCaller || caller_directions_unit(packet, caller);
-    if (tile != nullptr && unit) {
+    // The shared-origin filters assume unit directions (intersect.hpp);
+    // checked only where one of them would run.
+    const bool filtered =
+        (tile != nullptr || shared != nullptr) && (!kCaller || caller_directions_unit(packet, caller));
+    if (filtered && tile != nullptr) {
       tile_scene_nearest<Method>(*tile, ray, hit);
-    } else if (shared != nullptr && unit) {
+    } else if (filtered) {
       scene_shared_origin_nearest<Method>(scene, *shared, ray, hit);
     } else {
       scene_nearest<Method>(scene, ray, hit);
