@@ -1,5 +1,6 @@
 // The ISA paths the tests run: the parameter list, its names, and the skip
-// for a path the CPU or OS lacks. Shared by every test binary.
+// for a path the CPU or OS lacks; and the methods each path is run with.
+// Shared by every test binary.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -18,6 +19,9 @@ namespace raypack::testing {
 
 /// The concrete paths, in the order the tests compare them (scalar first).
 inline const Isa kAllIsas[] = {Isa::Scalar, Isa::Avx2, Isa::Avx512};
+
+/// Every intersection method.
+inline const Method kMethods[] = {Method::Stable, Method::Naive, Method::Geometric, Method::Precise};
 
 /// Test-name suffix for an ISA parameter ("scalar", "avx2", "avx512").
 struct IsaName {

@@ -8,8 +8,6 @@
 namespace raypack::testing {
 namespace {
 
-constexpr Method kMethods[] = {Method::Stable, Method::Naive, Method::Geometric, Method::Precise};
-
 class IsaIdentityTest : public ::testing::TestWithParam<Isa> {
  protected:
   void SetUp() override { RAYPACK_SKIP_IF_UNSUPPORTED(GetParam()); }

@@ -10,6 +10,7 @@ add_executable(raypack_bvh_tests
   test_huge_spheres.cpp
   test_lane_helpers.cpp
   test_shadow_grid.cpp
+  test_stream_groups.cpp
   test_stream_threads.cpp)
 target_link_libraries(raypack_bvh_tests PRIVATE raypack_test_support GTest::gtest_main)
 target_compile_options(raypack_bvh_tests PRIVATE -Wall -Wextra)

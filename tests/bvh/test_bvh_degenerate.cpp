@@ -6,8 +6,6 @@
 namespace raypack::testing {
 namespace {
 
-const Method kMethods[] = {Method::Stable, Method::Naive, Method::Geometric, Method::Precise};
-
 class BvhDegenerate : public ::testing::TestWithParam<Isa> {};
 
 Scene scene_with(const std::vector<Sphere>& spheres) {

@@ -21,8 +21,6 @@
 namespace raypack::testing {
 namespace {
 
-const Method kMethods[] = {Method::Stable, Method::Naive, Method::Geometric, Method::Precise};
-
 /// `desc` plus 1,100 unit spheres 5,000 behind the camera and 5,000 below
 /// everything: no camera ray (they are behind it) and no shadow ray (the
 /// lights shine downwards, the rays go up) meets them.

@@ -10,8 +10,6 @@
 namespace raypack::testing {
 namespace {
 
-const Method kMethods[] = {Method::Stable, Method::Naive, Method::Geometric, Method::Precise};
-
 class StreamThreads : public ::testing::TestWithParam<Isa> {};
 
 /// Scattered rays (some from inside spheres, some with finite or empty

@@ -22,8 +22,6 @@ using reference::RefSphere;
 
 inline constexpr float kInf = std::numeric_limits<float>::infinity();
 inline constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-inline const Method kMethods[] = {Method::Stable, Method::Naive, Method::Geometric, Method::Precise};
-
 /// Rays as owned SoA arrays.
 struct Rays {
   std::vector<float> ox, oy, oz, dx, dy, dz, tnear, tfar;
