@@ -142,7 +142,10 @@ inline bool single_leaf_occluded(const detail::BvhLeafSpheres& l, uint32_t first
   return false;
 }
 
-/// Nearest hit of one ray in the subtree `root` (0: the whole tree).
+/// Nearest hit of one ray in the subtree `root` (0: the whole tree). The ray
+/// goes down to the nearest child it enters without a trip through the stack
+/// (most nodes it enters have one such child); the others wait on the stack,
+/// farthest first.
 template <class Method, class C>
 inline void single_nearest(const detail::Bvh& bvh, const SingleRay& s, float& best_t, int32_t& best_id,
                            uint32_t root = 0) {
@@ -153,51 +156,80 @@ inline void single_nearest(const detail::Bvh& bvh, const SingleRay& s, float& be
   const WideRay<C> w(s);
   Entry stack[detail::kBvhMaxDepth * (detail::kBvhWidth - 1) + 1];
   std::size_t top = 0;
-  stack[top++] = {root, -std::numeric_limits<float>::infinity()};
-  while (top != 0) {
-    const Entry e = stack[--top];
-    if (e.tnear > best_t) continue;
-    if (detail::BvhRef::is_leaf(e.ref)) {
-      single_leaf_nearest<Method>(bvh.spheres, detail::BvhRef::first(e.ref), detail::BvhRef::count(e.ref),
-                                  w.ray, best_t, best_id);
-      continue;
+  uint32_t ref = root;
+  for (;;) {
+    if (detail::BvhRef::is_leaf(ref)) {
+      single_leaf_nearest<Method>(bvh.spheres, detail::BvhRef::first(ref), detail::BvhRef::count(ref), w.ray,
+                                  best_t, best_id);
+    } else {
+      const detail::BvhNode& node = bvh.nodes[ref];
+      float near[detail::kBvhWidth];
+      uint32_t bits = single_children<C>(w, node, best_t, near);
+      if (bits != 0) {
+        const unsigned c0 = unsigned(__builtin_ctz(bits));
+        const uint32_t rest = bits & (bits - 1);
+        if (rest == 0) {
+          ref = node.child[c0];
+          continue;
+        }
+        if ((rest & (rest - 1)) == 0) {
+          // Two children: the farther waits, ties keep the lower slot next.
+          const unsigned c1 = unsigned(__builtin_ctz(rest));
+          const bool swap = near[c1] < near[c0];
+          const unsigned a = swap ? c1 : c0, b = swap ? c0 : c1;
+          stack[top++] = {node.child[b], near[b]};
+          ref = node.child[a];
+          continue;
+        }
+        // Insertion sort straight onto the stack, farthest first, so no
+        // sorted copy has to be moved onto it (the compiler makes that a
+        // memcpy call); the nearest comes straight off again.
+        const std::size_t base = top;
+        for (; bits != 0; bits &= bits - 1) {
+          const unsigned c = unsigned(__builtin_ctz(bits));
+          std::size_t k = top++;
+          for (; k > base && stack[k - 1].tnear < near[c]; --k) stack[k] = stack[k - 1];
+          stack[k] = {node.child[c], near[c]};
+        }
+        ref = stack[--top].ref;
+        continue;
+      }
     }
-    const detail::BvhNode& node = bvh.nodes[e.ref];
-    float near[detail::kBvhWidth];
-    uint32_t bits = single_children<C>(w, node, best_t, near);
-    // Insertion sort straight onto the stack, farthest first, so no sorted
-    // copy has to be moved onto it (the compiler makes that a memcpy call).
-    const std::size_t base = top;
-    for (; bits != 0; bits &= bits - 1) {
-      const unsigned c = unsigned(__builtin_ctz(bits));
-      std::size_t k = top++;
-      for (; k > base && stack[k - 1].tnear < near[c]; --k) stack[k] = stack[k - 1];
-      stack[k] = {node.child[c], near[c]};
-    }
+    // The nearest waiting child that may still hold a nearer hit.
+    do {
+      if (top == 0) return;
+    } while (stack[--top].tnear > best_t);
+    ref = stack[top].ref;
   }
 }
 
-/// Whether some sphere other than `skip` lies in [tmin, tmax) of one ray; stops at the first.
+/// Whether some sphere other than `skip` lies in [tmin, tmax) of one ray;
+/// stops at the first. Goes down to one child it enters without a trip
+/// through the stack, as single_nearest does.
 template <class Method, class C>
 inline bool single_occluded(const detail::Bvh& bvh, const SingleRay& s, int32_t skip) {
   const WideRay<C> w(s);
   uint32_t stack[detail::kBvhMaxDepth * (detail::kBvhWidth - 1) + 1];
   std::size_t top = 0;
-  stack[top++] = 0;
-  while (top != 0) {
-    const uint32_t ref = stack[--top];
+  uint32_t ref = 0;
+  for (;;) {
     if (detail::BvhRef::is_leaf(ref)) {
-      if (single_leaf_occluded<Method>(bvh.spheres, detail::BvhRef::first(ref), detail::BvhRef::count(ref),
-                                       w.ray, skip))
+      if (single_leaf_occluded<Method>(bvh.spheres, detail::BvhRef::first(ref), detail::BvhRef::count(ref), w.ray,
+                                       skip))
         return true;
-      continue;
+    } else {
+      const detail::BvhNode& node = bvh.nodes[ref];
+      float near[detail::kBvhWidth];
+      uint32_t bits = single_children<C>(w, node, s.ray.tmax, near);
+      if (bits != 0) {
+        ref = node.child[__builtin_ctz(bits)];
+        for (bits &= bits - 1; bits != 0; bits &= bits - 1) stack[top++] = node.child[__builtin_ctz(bits)];
+        continue;
+      }
     }
-    const detail::BvhNode& node = bvh.nodes[ref];
-    float near[detail::kBvhWidth];
-    for (uint32_t bits = single_children<C>(w, node, s.ray.tmax, near); bits != 0; bits &= bits - 1)
-      stack[top++] = node.child[__builtin_ctz(bits)];
+    if (top == 0) return false;
+    ref = stack[--top];
   }
-  return false;
 }
 
 }  // namespace raypack::RAYPACK_ISA
