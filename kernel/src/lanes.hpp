@@ -86,6 +86,30 @@ inline Lane load_partial(const float* p, std::size_t n, float fill) {
   }
 }
 
+/// Lane k takes base[index[k]], for kWidth<Lane> indices in memory.
+template <class Lane>
+inline Lane gather(const float* base, const int32_t* index) {
+  if constexpr (kWidth<Lane> == 16) {
+    return _mm512_i32gather_ps(_mm512_loadu_si512(index), base, 4);
+  } else {
+    static_assert(kWidth<Lane> == 8, "a width without a gather");
+    return _mm256_i32gather_ps(base, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(index)), 4);
+  }
+}
+
+/// Writes index[k] for the set bits k of `bits` (k < kWidth<Lane>) to out in
+/// order, and returns how many; out has room for kWidth<Lane> entries.
+template <class Lane>
+inline std::size_t compress_indices(uint32_t bits, const int32_t* index, int32_t* out) {
+  if constexpr (kWidth<Lane> == 16) {
+    _mm512_storeu_si512(out, _mm512_maskz_compress_epi32(__mmask16(bits), _mm512_loadu_si512(index)));
+  } else {
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < kWidth<Lane>; ++k) out[n] = index[k], n += (bits >> k) & 1u;
+  }
+  return std::size_t(__builtin_popcount(bits));
+}
+
 // --- sphere ids carried as int32 bit patterns in float lanes ------------------
 // Selecting on bit patterns is exact, and it keeps one mask type for t and id.
 inline float id_bits(int32_t id) {

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "accel.hpp"
+#include "bvh/stream_walk.hpp"
 #include "bvh/tile_scene.hpp"
 #include "methods/precise_rounding.hpp"
 #include "refine.hpp"
@@ -18,17 +19,14 @@
 
 namespace raypack::RAYPACK_ISA {
 
-/// Rays [begin, end), packet by packet. `tile` is null or the spheres all
-/// these rays can reach from their one origin (stream_groups.hpp), `shared`
-/// null or the spheres seen from the origin every ray of the stream starts
-/// at (brute force then skips spheres as for camera rays). Methods with
-/// kTracesCallerRay trace the caller packet and report its correctly rounded
-/// t; the others trace the unit packet, and those with kRefinesInDouble then
-/// refine their hits' t on the caller's ray.
-template <class Method, class Lane>
-inline void stream_nearest_packets(const detail::SceneView& scene, const TileScene* tile,
-                                   const detail::SharedOriginSpheres* shared, std::size_t begin, std::size_t end,
-                                   const RayStream& rays, const HitStream& hits) {
+/// Rays [begin, end), packet by packet: find(i, packet, caller, ray, hit)
+/// sets the nearest hit of the packet at ray i, traced as `ray`; the rest
+/// reports it. Methods with kTracesCallerRay trace the caller packet and
+/// report its correctly rounded t; the others trace the unit packet, and
+/// those with kRefinesInDouble then refine their hits' t on the caller's ray.
+template <class Method, class Lane, class Find>
+inline void nearest_packets_with(const detail::SceneView& scene, std::size_t begin, std::size_t end,
+                                 const RayStream& rays, const HitStream& hits, Find&& find) {
   constexpr std::size_t W = kWidth<Lane>;
   constexpr bool kCaller = Method::kTracesCallerRay;
   const Lane inf(std::numeric_limits<float>::infinity());
@@ -39,17 +37,7 @@ inline void stream_nearest_packets(const detail::SceneView& scene, const TileSce
     if constexpr (kCaller) caller = caller_packet(packet);
     const RayPacket<Lane>& ray = kCaller ? caller.ray : packet.unit;
     HitPacket<Lane> hit = no_hit(ray);
-    // The shared-origin filters assume unit directions (intersect.hpp);
-    // checked only where one of them would run.
-    const bool filtered =
-        (tile != nullptr || shared != nullptr) && (!kCaller || caller_directions_unit(packet, caller));
-    if (filtered && tile != nullptr) {
-      tile_scene_nearest<Method>(*tile, ray, hit);
-    } else if (filtered) {
-      scene_shared_origin_nearest<Method>(scene, *shared, ray, hit);
-    } else {
-      scene_nearest<Method>(scene, ray, hit);
-    }
+    find(i, packet, caller, ray, hit);
     const MaskOf<Lane> hit_mask = is_hit(hit);
     const bool wants_spheres = any(hit_mask) && (kCaller || Method::kRefinesInDouble || hits.ng_x != nullptr);
     // The hit lanes' spheres, read once for the refinement and the normals.
@@ -82,6 +70,70 @@ inline void stream_nearest_packets(const detail::SceneView& scene, const TileSce
   }
 }
 
+/// Rays [begin, end), packet by packet. `tile` is null or the spheres all
+/// these rays can reach from their one origin (stream_groups.hpp), `shared`
+/// null or the spheres seen from the origin every ray of the stream starts
+/// at (brute force then skips spheres as for camera rays).
+template <class Method, class Lane>
+inline void stream_nearest_packets(const detail::SceneView& scene, const TileScene* tile,
+                                   const detail::SharedOriginSpheres* shared, std::size_t begin, std::size_t end,
+                                   const RayStream& rays, const HitStream& hits) {
+  nearest_packets_with<Method, Lane>(
+      scene, begin, end, rays, hits,
+      [&](std::size_t, const StreamPacket<Lane>& packet, const CallerPacket<Lane>& caller,
+          const RayPacket<Lane>& ray, HitPacket<Lane>& hit) {
+        // The shared-origin filters assume unit directions (intersect.hpp);
+        // checked only where one of them would run.
+        const bool filtered = (tile != nullptr || shared != nullptr) &&
+                              (!Method::kTracesCallerRay || caller_directions_unit(packet, caller));
+        if (filtered && tile != nullptr) {
+          tile_scene_nearest<Method>(*tile, ray, hit);
+        } else if (filtered) {
+          scene_shared_origin_nearest<Method>(scene, *shared, ray, hit);
+        } else {
+          scene_nearest<Method>(scene, ray, hit);
+        }
+      });
+}
+
+/// Rays [begin, end) through the BVH: tight beams packet by packet, the
+/// others in one walk of the tree together (bvh/stream_walk.hpp). Out of
+/// line, as the walk's loops are large.
+template <class Method, class Lane>
+__attribute__((noinline)) void stream_nearest_walked(const detail::SceneView& scene, std::size_t begin,
+                                                     std::size_t end, const RayStream& rays, const HitStream& hits) {
+  constexpr std::size_t W = kWidth<Lane>;
+  constexpr bool kCaller = Method::kTracesCallerRay;
+  WalkScratch* s = walk_scratch();
+  if (s == nullptr) return stream_nearest_packets<Method, Lane>(scene, nullptr, nullptr, begin, end, rays, hits);
+  const detail::Bvh& bvh = *scene.bvh;
+  std::size_t walking = 0;
+  for (std::size_t i = begin; i < end; i += W) {
+    const std::size_t n = std::min(W, end - i), p = i - begin;
+    const StreamPacket<Lane> packet = load_stream_packet<Lane>(rays, i, n);
+    CallerPacket<Lane> caller;
+    if constexpr (kCaller) caller = caller_packet(packet);
+    const RayPacket<Lane>& ray = kCaller ? caller.ray : packet.unit;
+    HitPacket<Lane> hit = no_hit(ray);
+    const MaskOf<Lane> live = active(ray) && first_lanes<Lane>(n);
+    BoxFrame<Lane> frame;
+    if (bvh.nodes.empty() || !any(live) || walks_as_packet<Method>(bvh, ray, &frame)) {
+      scene_nearest<Method>(scene, ray, hit);
+      keep_packet_hit(*s, p, hit);
+      continue;
+    }
+    if (bvh.huge_count != 0) huge_nearest<Method>(bvh, ray, hit);
+    add_walk_rays(*s, p, ray, frame, hit, live, walking);
+  }
+  NearestWalkOfStream<Method, Lane>(bvh, *s).run(walking);
+  nearest_packets_with<Method, Lane>(scene, begin, end, rays, hits,
+                                     [&](std::size_t i, const StreamPacket<Lane>&, const CallerPacket<Lane>&,
+                                         const RayPacket<Lane>&, HitPacket<Lane>& hit) {
+                                       hit.t = load<Lane>(s->rays.t + (i - begin));
+                                       hit.id = load<Lane>(s->rays.id + (i - begin));
+                                     });
+}
+
 /// Rays [begin, end), all from ray `begin`'s origin, through the BVH in
 /// groups, each over the spheres its pyramid reaches (stream_groups.hpp);
 /// a group whose pyramid is too wide or lists too many goes packet by packet
@@ -107,11 +159,12 @@ __attribute__((noinline)) void stream_nearest_groups(const detail::SceneView& sc
 template <class Method, class Lane>
 inline void stream_nearest(const detail::SceneView& scene, bool one_origin, const detail::SharedOriginSpheres* shared,
                            std::size_t begin, std::size_t end, const RayStream& rays, const HitStream& hits) {
-  if (one_origin && scene.bvh != nullptr && end - begin >= kStreamGroupRays) {
-    stream_nearest_groups<Method, Lane>(scene, begin, end, rays, hits);
-  } else {
-    stream_nearest_packets<Method, Lane>(scene, nullptr, shared, begin, end, rays, hits);
+  if (one_origin && scene.bvh != nullptr && end - begin >= kStreamGroupRays)
+    return stream_nearest_groups<Method, Lane>(scene, begin, end, rays, hits);
+  if constexpr (kWidth<Lane> > 1) {
+    if (scene.bvh != nullptr) return stream_nearest_walked<Method, Lane>(scene, begin, end, rays, hits);
   }
+  stream_nearest_packets<Method, Lane>(scene, nullptr, shared, begin, end, rays, hits);
 }
 
 template <class Method, class Lane>

@@ -12,7 +12,7 @@ namespace raypack::detail {
 /// Rays in one chunk: a multiple of every packet width (1, 8, 16), so a
 /// chunk's packets are the packets a one-thread call makes, and enough work
 /// (tens of microseconds) that handing it out costs nothing in comparison.
-inline constexpr std::size_t kStreamChunkRays = 2048;
+inline constexpr std::size_t kStreamChunkRays = 8192;
 
 /// Threads a stream call of `count` rays uses when asked for `threads` (0:
 /// all cores): at most one a chunk and at most the pool's max_workers().

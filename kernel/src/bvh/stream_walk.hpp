@@ -1,0 +1,237 @@
+// Incoherent stream rays through the BVH together, node by node: the rays
+// of a stream chunk that do not form a tight beam (bounces, ambient
+// occlusion, any scattered stream) walk the tree as one list. At a node,
+// every ray of the list is tested against every child box, a SIMD packet of
+// rays against one box at a time, and each child then gets the list of the
+// rays that enter it, in the order the chunk's mean direction meets the
+// children. The node work so runs over full packets of rays with few
+// branches, where a ray walking alone (single.hpp) pays a mispredicted
+// branch at most of its steps. Lists shorter than kWalkMinRays finish their
+// subtree ray by ray.
+//
+// Every ray gets exactly the nearest hit brute force gives it: a box is
+// entered under the test of single.hpp (the same widening, up to and
+// including the ray's t at the test), and leaf spheres are tested with the
+// method and tie rule of bvh_nearest. A ray whose t went down after its
+// box tests may still enter the children it passed; it then meets their
+// boxes, or spheres, under its new t.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <new>
+
+#include "../hit_epilog.hpp"
+#include "../packet.hpp"
+#include "../stream/chunks.hpp"
+#include "bvh.hpp"
+#include "single.hpp"
+#include "traverse.hpp"
+
+namespace raypack::RAYPACK_ISA {
+
+/// Rays of one walk: at most a stream chunk.
+inline constexpr std::size_t kWalkMaxRays = detail::kStreamChunkRays;
+/// Shorter lists finish their subtree ray by ray.
+inline constexpr std::size_t kWalkMinRays = 16;
+/// Node levels the walk keeps lists for; deeper subtrees go ray by ray.
+inline constexpr std::size_t kWalkMaxDepth = 16;
+
+/// The walk's scratch, one per thread, allocated once: the rays as SoA rows
+/// by their place in the chunk, the list of those that walk, and for each
+/// node level a ray list and which rays enter which child. About 68 bytes a
+/// ray, plus 8 a level (docs/streams.md states the total).
+struct WalkScratch {
+  static constexpr std::size_t kRows = kWalkMaxRays + 16;  ///< a packet of slack
+  struct Rays {
+    alignas(64) float ox[kRows], oy[kRows], oz[kRows], dx[kRows], dy[kRows], dz[kRows];
+    alignas(64) float tmin[kRows], tmax[kRows], ix[kRows], iy[kRows], iz[kRows];
+    alignas(64) float wx[kRows], wy[kRows], wz[kRows];
+    alignas(64) float t[kRows], id[kRows];  ///< the nearest hit so far (id as int32 bits)
+  } rays;
+  struct Level {
+    alignas(64) int32_t list[kRows];
+    /// The lanes of each packet of the list that enter each child: packet
+    /// k's for child c at enters[k * kBvhWidth + c] (packets of 8 or more
+    /// lanes: kRows entries are enough).
+    uint32_t enters[kRows];
+  } levels[kWalkMaxDepth];
+  alignas(64) int32_t walking[kRows];  ///< the rows that walk
+
+};
+
+/// This thread's scratch, or null when it cannot be allocated (the caller
+/// then traces packet by packet).
+inline WalkScratch* walk_scratch() {
+  thread_local std::unique_ptr<WalkScratch> scratch;
+  if (!scratch) scratch.reset(new (std::nothrow) WalkScratch);
+  return scratch.get();
+}
+
+/// Whether a packet goes through the tree as a packet (bvh_nearest) rather
+/// than joining the walk: a tight beam, or one with per-box margins.
+template <class Method, class Lane>
+inline bool walks_as_packet(const detail::Bvh& bvh, const RayPacket<Lane>& r, BoxFrame<Lane>* frame) {
+  *frame = box_frame<Method>(bvh, r);
+  if (frame->local) return true;
+  const Beam beam = make_beam(frame->org, frame->inv, carried_widening(*frame), false, r.tmin, active(r));
+  return beam_is_tight<Lane>(bvh, beam);
+}
+
+/// Rows [p, p + n) of the walk take a packet's nearest hit, which it found
+/// on its own.
+template <class Lane>
+inline void keep_packet_hit(WalkScratch& s, std::size_t p, const HitPacket<Lane>& hit) {
+  store(hit.t, s.rays.t + p), store(hit.id, s.rays.id + p);
+}
+
+/// Puts lanes [0, n) of a packet at rows [p, p + n) of the walk, with the
+/// nearest hit they have so far; the `live` ones join the walk's list (its
+/// `count` entries so far).
+template <class Lane>
+inline void add_walk_rays(WalkScratch& s, std::size_t p, const RayPacket<Lane>& r, const BoxFrame<Lane>& f,
+                          const HitPacket<Lane>& hit, MaskOf<Lane> live, std::size_t& count) {
+  WalkScratch::Rays& w = s.rays;
+  store(r.org.x, w.ox + p), store(r.org.y, w.oy + p), store(r.org.z, w.oz + p);
+  store(r.dir.x, w.dx + p), store(r.dir.y, w.dy + p), store(r.dir.z, w.dz + p);
+  store(r.tmin, w.tmin + p), store(r.tmax, w.tmax + p);
+  store(f.inv.x, w.ix + p), store(f.inv.y, w.iy + p), store(f.inv.z, w.iz + p);
+  store(f.widen.x, w.wx + p), store(f.widen.y, w.wy + p), store(f.widen.z, w.wz + p);
+  keep_packet_hit(s, p, hit);
+  alignas(64) int32_t rows[kWidth<Lane>];
+  for (std::size_t k = 0; k < kWidth<Lane>; ++k) rows[k] = int32_t(p + k);
+  count += compress_indices<Lane>(mask_bits(live), rows, s.walking + count);
+}
+
+/// The walk of the `count` rows listed in WalkScratch::walking through the
+/// tree; their t and id rows end as their nearest hits.
+template <class Method, class Lane>
+class NearestWalkOfStream {
+ public:
+  NearestWalkOfStream(const detail::Bvh& bvh, WalkScratch& s) : bvh_(bvh), s_(s) {}
+
+  void run(std::size_t count) {
+    if (count == 0) return;
+    // Children are taken in the order the mean direction meets them.
+    float sum[3] = {0.f, 0.f, 0.f};
+    for (std::size_t k = 0; k < count; ++k) {
+      const int32_t p = s_.walking[k];
+      sum[0] += s_.rays.dx[p], sum[1] += s_.rays.dy[p], sum[2] += s_.rays.dz[p];
+    }
+    for (int k = 0; k < 3; ++k) sign_[k] = sum[k] < 0.f ? -1.f : 1.f;
+    pad(s_.walking, count);
+    walk(0, s_.walking, count, 0);
+  }
+
+ private:
+  static constexpr std::size_t W = kWidth<Lane>;
+  static_assert(W >= detail::kBvhWidth, "Level::enters holds a word per child per packet of the list");
+
+  /// Lanes past a list's end read a listed row (masked off).
+  static void pad(int32_t* list, std::size_t n) {
+    for (std::size_t k = 0; k < W; ++k) list[n + k] = list[0];
+  }
+
+  void walk(uint32_t ref, const int32_t* list, std::size_t n, std::size_t depth) {
+    if (n < kWalkMinRays || depth == kWalkMaxDepth) return one_by_one(ref, list, n);
+    if (detail::BvhRef::is_leaf(ref)) return leaf(ref, list, n);
+    const detail::BvhNode& node = bvh_.nodes[ref];
+    const std::size_t children = node.count;
+    WalkScratch::Level& level = s_.levels[depth];
+    const WalkScratch::Rays& r = s_.rays;
+    using xsimd::max;
+    using xsimd::min;
+    for (std::size_t g = 0; g < n; g += W) {
+      const int32_t* index = list + g;
+      const Lane ox = gather<Lane>(r.ox, index), oy = gather<Lane>(r.oy, index), oz = gather<Lane>(r.oz, index);
+      const Lane ix = gather<Lane>(r.ix, index), iy = gather<Lane>(r.iy, index), iz = gather<Lane>(r.iz, index);
+      const Lane wx = gather<Lane>(r.wx, index), wy = gather<Lane>(r.wy, index), wz = gather<Lane>(r.wz, index);
+      const Lane tmin = gather<Lane>(r.tmin, index), t = gather<Lane>(r.t, index);
+      const MaskOf<Lane> live = first_lanes<Lane>(n - g);
+      uint32_t* enters = level.enters + (g / W) * detail::kBvhWidth;
+      for (std::size_t c = 0; c < children; ++c) {
+        // The box test of single_children for each lane's ray.
+        const Lane x0 = (Lane(node.lo_x[c]) - ox) * ix, x1 = (Lane(node.hi_x[c]) - ox) * ix;
+        const Lane y0 = (Lane(node.lo_y[c]) - oy) * iy, y1 = (Lane(node.hi_y[c]) - oy) * iy;
+        const Lane z0 = (Lane(node.lo_z[c]) - oz) * iz, z1 = (Lane(node.hi_z[c]) - oz) * iz;
+        const Lane tnear = max(max(min(x0, x1) - wx, min(y0, y1) - wy), max(min(z0, z1) - wz, tmin));
+        const Lane tfar = min(min(max(x0, x1) + wx, max(y0, y1) + wy), min(max(z0, z1) + wz, t));
+        enters[c] = mask_bits(live && (tnear <= tfar));
+      }
+    }
+    // Children in the order the mean direction meets their centres.
+    unsigned order[detail::kBvhWidth];
+    float key[detail::kBvhWidth];
+    for (std::size_t c = 0; c < children; ++c) {
+      const float k = sign_[0] * (node.lo_x[c] + node.hi_x[c]) + sign_[1] * (node.lo_y[c] + node.hi_y[c]) +
+                      sign_[2] * (node.lo_z[c] + node.hi_z[c]);
+      std::size_t j = c;
+      for (; j > 0 && key[j - 1] > k; --j) key[j] = key[j - 1], order[j] = order[j - 1];
+      key[j] = k, order[j] = unsigned(c);
+    }
+    for (std::size_t j = 0; j < children; ++j) {
+      const unsigned c = order[j];
+      std::size_t m = 0;
+      for (std::size_t g = 0; g < n; g += W)
+        m += compress_indices<Lane>(level.enters[(g / W) * detail::kBvhWidth + c], list + g, level.list + m);
+      if (m == 0) continue;
+      pad(level.list, m);
+      walk(node.child[c], level.list, m, depth + 1);
+    }
+  }
+
+  /// A leaf's spheres against packets of the list's rays.
+  void leaf(uint32_t ref, const int32_t* list, std::size_t n) {
+    WalkScratch::Rays& r = s_.rays;
+    const detail::BvhLeafSpheres& spheres = bvh_.spheres;
+    const uint32_t first = detail::BvhRef::first(ref), count = detail::BvhRef::count(ref);
+    for (std::size_t g = 0; g < n; g += W) {
+      const int32_t* index = list + g;
+      const MaskOf<Lane> live = first_lanes<Lane>(n - g);
+      const RayPacket<Lane> ray = {{gather<Lane>(r.ox, index), gather<Lane>(r.oy, index), gather<Lane>(r.oz, index)},
+                                   {gather<Lane>(r.dx, index), gather<Lane>(r.dy, index), gather<Lane>(r.dz, index)},
+                                   gather<Lane>(r.tmin, index),
+                                   gather<Lane>(r.tmax, index)};
+      HitPacket<Lane> hit = {gather<Lane>(r.t, index), gather<Lane>(r.id, index)};
+      Lane t_bound_with_ties = next_up(hit.t);  // accepts t == hit.t, for the index tie rule
+      bool changed = false;
+      for (uint32_t i = first; i < first + count; ++i) {
+        Lane t = ray.tmax;  // set by intersect where it returns a hit
+        const MaskOf<Lane> m =
+            Method::intersect(ray, broadcast_leaf_sphere<Lane>(spheres, i), t_bound_with_ties, t) && live;
+        if (nearest_epilog_any_order(m, t, spheres.id[i], hit)) {
+          t_bound_with_ties = next_up(hit.t);
+          changed = true;
+        }
+      }
+      if (!changed) continue;
+      alignas(64) float t[W], id[W];
+      store(hit.t, t), store(hit.id, id);
+      for (std::size_t k = 0; k < W && g + k < n; ++k) r.t[index[k]] = t[k], r.id[index[k]] = id[k];
+    }
+  }
+
+  /// The subtree `ref` for each ray of the list alone (single.hpp).
+  void one_by_one(uint32_t ref, const int32_t* list, std::size_t n) {
+    WalkScratch::Rays& r = s_.rays;
+    for (std::size_t k = 0; k < n; ++k) {
+      const int32_t p = list[k];
+      const SingleRay s{{{r.ox[p], r.oy[p], r.oz[p]}, {r.dx[p], r.dy[p], r.dz[p]}, r.tmin[p], r.tmax[p]},
+                        {r.ix[p], r.iy[p], r.iz[p]},
+                        {r.wx[p], r.wy[p], r.wz[p]},
+                        {r.ix[p] < 0.f, r.iy[p] < 0.f, r.iz[p] < 0.f},
+                        false};
+      int32_t id = bits_id(r.id[p]);
+      single_nearest<Method, ChildLane<Lane>>(bvh_, s, r.t[p], id, ref);
+      r.id[p] = id_bits(id);
+    }
+  }
+
+  const detail::Bvh& bvh_;
+  WalkScratch& s_;
+  float sign_[3] = {1.f, 1.f, 1.f};
+};
+
+}  // namespace raypack::RAYPACK_ISA
