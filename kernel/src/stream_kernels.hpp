@@ -19,6 +19,14 @@
 
 namespace raypack::RAYPACK_ISA {
 
+/// Lanes [0, n) of `blocked` as 0/1 flags.
+template <class Lane>
+inline void store_flags(const MaskOf<Lane>& blocked, uint8_t* out, std::size_t n) {
+  alignas(64) float flags[kWidth<Lane>];
+  store(select(blocked, Lane(1.f), Lane(0.f)), flags);
+  for (std::size_t k = 0; k < n; ++k) out[k] = flags[k] != 0.f;
+}
+
 /// Rays [begin, end), packet by packet: find(i, packet, caller, ray, hit)
 /// sets the nearest hit of the packet at ray i, traced as `ray`; the rest
 /// reports it. Methods with kTracesCallerRay trace the caller packet and
@@ -125,7 +133,7 @@ __attribute__((noinline)) void stream_nearest_walked(const detail::SceneView& sc
     if (bvh.huge_count != 0) huge_nearest<Method>(bvh, ray, hit);
     add_walk_rays(*s, p, ray, frame, hit, live, walking);
   }
-  NearestWalkOfStream<Method, Lane>(bvh, *s).run(walking);
+  StreamWalk<Method, Lane, false>(bvh, *s).run(walking);
   nearest_packets_with<Method, Lane>(scene, begin, end, rays, hits,
                                      [&](std::size_t i, const StreamPacket<Lane>&, const CallerPacket<Lane>&,
                                          const RayPacket<Lane>&, HitPacket<Lane>& hit) {
@@ -167,9 +175,10 @@ inline void stream_nearest(const detail::SceneView& scene, bool one_origin, cons
   stream_nearest_packets<Method, Lane>(scene, nullptr, shared, begin, end, rays, hits);
 }
 
+/// Occlusion of rays [begin, end), packet by packet.
 template <class Method, class Lane>
-inline void stream_occluded(const detail::SceneView& scene, std::size_t begin, std::size_t end,
-                            const RayStream& rays, uint8_t* occluded) {
+inline void stream_occluded_packets(const detail::SceneView& scene, std::size_t begin, std::size_t end,
+                                    const RayStream& rays, uint8_t* occluded) {
   constexpr std::size_t W = kWidth<Lane>;
   for (std::size_t i = begin; i < end; i += W) {
     const std::size_t n = std::min(W, end - i);
@@ -180,10 +189,51 @@ inline void stream_occluded(const detail::SceneView& scene, std::size_t begin, s
     } else {
       blocked = scene_occluded<Method>(scene, packet.unit);
     }
-    alignas(64) float flags[W];
-    store(select(blocked, Lane(1.f), Lane(0.f)), flags);
-    for (std::size_t k = 0; k < n; ++k) occluded[i + k] = flags[k] != 0.f;
+    store_flags<Lane>(blocked, occluded + i, n);
   }
+}
+
+/// Occlusion of rays [begin, end) through the BVH: tight beams and rays a
+/// shadow grid serves packet by packet, the others in one walk of the tree
+/// (bvh/stream_walk.hpp).
+template <class Method, class Lane>
+__attribute__((noinline)) void stream_occluded_walked(const detail::SceneView& scene, std::size_t begin,
+                                                      std::size_t end, const RayStream& rays, uint8_t* occluded) {
+  constexpr std::size_t W = kWidth<Lane>;
+  WalkScratch* s = walk_scratch();
+  if (s == nullptr) return stream_occluded_packets<Method, Lane>(scene, begin, end, rays, occluded);
+  const detail::Bvh& bvh = *scene.bvh;
+  std::size_t walking = 0;
+  for (std::size_t i = begin; i < end; i += W) {
+    const std::size_t n = std::min(W, end - i), p = i - begin;
+    const StreamPacket<Lane> packet = load_stream_packet<Lane>(rays, i, n);
+    RayPacket<Lane> ray = packet.unit;
+    if constexpr (Method::kTracesCallerRay) ray = caller_packet(packet).ray;
+    const MaskOf<Lane> live = active(ray) && first_lanes<Lane>(n);
+    BoxFrame<Lane> frame;
+    if (bvh.nodes.empty() || !any(live) || shadow_grid_for<Method>(scene, ray, live) != nullptr ||
+        walks_as_packet<Method>(bvh, ray, &frame)) {
+      store_flags<Lane>(scene_occluded<Method>(scene, ray), occluded + i, n);
+      continue;
+    }
+    const MaskOf<Lane> blocked = bvh.huge_count != 0 ? huge_occluded<Method>(bvh, ray, -1) : no_lanes<Lane>();
+    store_flags<Lane>(blocked, occluded + i, n);
+    add_walk_rays(*s, p, ray, frame, HitPacket<Lane>{ray.tmax, Lane(0.f)}, live && lanes_not(blocked), walking);
+  }
+  StreamWalk<Method, Lane, true>(bvh, *s).run(walking);
+  for (std::size_t k = 0; k < walking; ++k) {
+    const int32_t p = s->walking[k];
+    occluded[begin + std::size_t(p)] = s->rays.t[p] != s->rays.tmax[p];
+  }
+}
+
+template <class Method, class Lane>
+inline void stream_occluded(const detail::SceneView& scene, std::size_t begin, std::size_t end,
+                            const RayStream& rays, uint8_t* occluded) {
+  if constexpr (kWidth<Lane> > 1) {
+    if (scene.bvh != nullptr) return stream_occluded_walked<Method, Lane>(scene, begin, end, rays, occluded);
+  }
+  stream_occluded_packets<Method, Lane>(scene, begin, end, rays, occluded);
 }
 
 }  // namespace raypack::RAYPACK_ISA

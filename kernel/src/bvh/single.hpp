@@ -203,15 +203,15 @@ inline void single_nearest(const detail::Bvh& bvh, const SingleRay& s, float& be
   }
 }
 
-/// Whether some sphere other than `skip` lies in [tmin, tmax) of one ray;
-/// stops at the first. Goes down to one child it enters without a trip
+/// Whether some sphere other than `skip` lies in [tmin, tmax) of one ray, in
+/// the subtree `root` (0: the whole tree); stops at the first. Goes down to one child it enters without a trip
 /// through the stack, as single_nearest does.
 template <class Method, class C>
-inline bool single_occluded(const detail::Bvh& bvh, const SingleRay& s, int32_t skip) {
+inline bool single_occluded(const detail::Bvh& bvh, const SingleRay& s, int32_t skip, uint32_t root = 0) {
   const WideRay<C> w(s);
   uint32_t stack[detail::kBvhMaxDepth * (detail::kBvhWidth - 1) + 1];
   std::size_t top = 0;
-  uint32_t ref = 0;
+  uint32_t ref = root;
   for (;;) {
     if (detail::BvhRef::is_leaf(ref)) {
       if (single_leaf_occluded<Method>(bvh.spheres, detail::BvhRef::first(ref), detail::BvhRef::count(ref), w.ray,

@@ -106,11 +106,13 @@ inline void add_walk_rays(WalkScratch& s, std::size_t p, const RayPacket<Lane>& 
 }
 
 /// The walk of the `count` rows listed in WalkScratch::walking through the
-/// tree; their t and id rows end as their nearest hits.
-template <class Method, class Lane>
-class NearestWalkOfStream {
+/// tree. Nearest hit: their t and id rows end as their nearest hits. Any hit
+/// (kAnyHit): the t row is each ray's tmax, and -inf once some sphere blocks
+/// the ray, which then enters no box.
+template <class Method, class Lane, bool kAnyHit>
+class StreamWalk {
  public:
-  NearestWalkOfStream(const detail::Bvh& bvh, WalkScratch& s) : bvh_(bvh), s_(s) {}
+  StreamWalk(const detail::Bvh& bvh, WalkScratch& s) : bvh_(bvh), s_(s) {}
 
   void run(std::size_t count) {
     if (count == 0) return;
@@ -189,27 +191,46 @@ class NearestWalkOfStream {
     const uint32_t first = detail::BvhRef::first(ref), count = detail::BvhRef::count(ref);
     for (std::size_t g = 0; g < n; g += W) {
       const int32_t* index = list + g;
-      const MaskOf<Lane> live = first_lanes<Lane>(n - g);
       const RayPacket<Lane> ray = {{gather<Lane>(r.ox, index), gather<Lane>(r.oy, index), gather<Lane>(r.oz, index)},
                                    {gather<Lane>(r.dx, index), gather<Lane>(r.dy, index), gather<Lane>(r.dz, index)},
                                    gather<Lane>(r.tmin, index),
                                    gather<Lane>(r.tmax, index)};
-      HitPacket<Lane> hit = {gather<Lane>(r.t, index), gather<Lane>(r.id, index)};
-      Lane t_bound_with_ties = next_up(hit.t);  // accepts t == hit.t, for the index tie rule
+      const Lane bound = gather<Lane>(r.t, index);
       bool changed = false;
-      for (uint32_t i = first; i < first + count; ++i) {
-        Lane t = ray.tmax;  // set by intersect where it returns a hit
-        const MaskOf<Lane> m =
-            Method::intersect(ray, broadcast_leaf_sphere<Lane>(spheres, i), t_bound_with_ties, t) && live;
-        if (nearest_epilog_any_order(m, t, spheres.id[i], hit)) {
-          t_bound_with_ties = next_up(hit.t);
-          changed = true;
+      alignas(64) float t[W], id[W];
+      if constexpr (kAnyHit) {
+        const MaskOf<Lane> open = first_lanes<Lane>(n - g) && (bound == ray.tmax);
+        if (!any(open)) continue;
+        MaskOf<Lane> blocked = no_lanes<Lane>();
+        for (uint32_t i = first; i < first + count; ++i) {
+          Lane th = ray.tmax;  // set by intersect where it returns a hit
+          blocked = blocked || Method::intersect(ray, broadcast_leaf_sphere<Lane>(spheres, i), ray.tmax, th);
+          if (all(blocked || lanes_not(open))) break;
         }
+        blocked = blocked && open;
+        changed = any(blocked);
+        const Lane ninf(-std::numeric_limits<float>::infinity());
+        store(select(blocked, ninf, bound), t);
+      } else {
+        const MaskOf<Lane> live = first_lanes<Lane>(n - g);
+        HitPacket<Lane> hit = {bound, gather<Lane>(r.id, index)};
+        Lane t_bound_with_ties = next_up(hit.t);  // accepts t == hit.t, for the index tie rule
+        for (uint32_t i = first; i < first + count; ++i) {
+          Lane th = ray.tmax;  // set by intersect where it returns a hit
+          const MaskOf<Lane> m =
+              Method::intersect(ray, broadcast_leaf_sphere<Lane>(spheres, i), t_bound_with_ties, th) && live;
+          if (nearest_epilog_any_order(m, th, spheres.id[i], hit)) {
+            t_bound_with_ties = next_up(hit.t);
+            changed = true;
+          }
+        }
+        store(hit.t, t), store(hit.id, id);
       }
       if (!changed) continue;
-      alignas(64) float t[W], id[W];
-      store(hit.t, t), store(hit.id, id);
-      for (std::size_t k = 0; k < W && g + k < n; ++k) r.t[index[k]] = t[k], r.id[index[k]] = id[k];
+      for (std::size_t k = 0; k < W && g + k < n; ++k) {
+        r.t[index[k]] = t[k];
+        if constexpr (!kAnyHit) r.id[index[k]] = id[k];
+      }
     }
   }
 
@@ -218,14 +239,21 @@ class NearestWalkOfStream {
     WalkScratch::Rays& r = s_.rays;
     for (std::size_t k = 0; k < n; ++k) {
       const int32_t p = list[k];
+      if constexpr (kAnyHit) {
+        if (r.t[p] != r.tmax[p]) continue;  // blocked already
+      }
       const SingleRay s{{{r.ox[p], r.oy[p], r.oz[p]}, {r.dx[p], r.dy[p], r.dz[p]}, r.tmin[p], r.tmax[p]},
                         {r.ix[p], r.iy[p], r.iz[p]},
                         {r.wx[p], r.wy[p], r.wz[p]},
                         {r.ix[p] < 0.f, r.iy[p] < 0.f, r.iz[p] < 0.f},
                         false};
-      int32_t id = bits_id(r.id[p]);
-      single_nearest<Method, ChildLane<Lane>>(bvh_, s, r.t[p], id, ref);
-      r.id[p] = id_bits(id);
+      if constexpr (kAnyHit) {
+        if (single_occluded<Method, ChildLane<Lane>>(bvh_, s, -1, ref)) r.t[p] = -std::numeric_limits<float>::infinity();
+      } else {
+        int32_t id = bits_id(r.id[p]);
+        single_nearest<Method, ChildLane<Lane>>(bvh_, s, r.t[p], id, ref);
+        r.id[p] = id_bits(id);
+      }
     }
   }
 
