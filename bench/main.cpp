@@ -34,6 +34,8 @@ void add_context(const std::string& suite_name) {
                                 std::to_string(raypack::bvh_crossover(isa)));
     benchmark::AddCustomContext(std::string("bvh_stream_crossover_") + raypack::isa_name(isa),
                                 std::to_string(raypack::bvh_stream_crossover(isa)));
+    benchmark::AddCustomContext(std::string("bvh_one_origin_stream_crossover_") + raypack::isa_name(isa),
+                                std::to_string(raypack::bvh_one_origin_stream_crossover(isa)));
   }
   benchmark::AddCustomContext("isa_best", raypack::isa_name(raypack::best_isa()));
   benchmark::AddCustomContext("isa_auto", resolved ? raypack::isa_name(chosen) : "unresolved (bad RAYPACK_ISA)");

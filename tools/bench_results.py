@@ -66,8 +66,9 @@ def crossovers(context):
     for isa in ("scalar", "avx2", "avx512"):
         render = context.get(f"bvh_crossover_{isa}")
         stream = context.get(f"bvh_stream_crossover_{isa}")
+        one_origin = context.get(f"bvh_one_origin_stream_crossover_{isa}")
         if render is not None or stream is not None:
-            cells.append([isa, render or "-", stream or "-"])
+            cells.append([isa, render or "-", stream or "-", one_origin or "-"])
     return cells
 
 
@@ -101,7 +102,7 @@ def results_markdown(path, data, context, results, skipped):
     cells = crossovers(context)
     if cells:
         out += ["", "Accel::Auto takes the BVH above these sphere counts (`raypack info`):", ""]
-        out.append(md_table(["ISA", "renders", "ray streams"], cells))
+        out.append(md_table(["ISA", "renders", "ray streams", "streams from one origin"], cells))
     for key in bench_table.table_keys(results):
         family, scene, threads = key
         headers, rows, best = bench_table.table_rows(results, key)

@@ -66,6 +66,9 @@ Isa resolved(Isa isa) {
 
 std::size_t bvh_crossover(Isa isa) { return detail::crossover_for(resolved(isa), detail::Workload::Render); }
 std::size_t bvh_stream_crossover(Isa isa) { return detail::crossover_for(resolved(isa), detail::Workload::Stream); }
+std::size_t bvh_one_origin_stream_crossover(Isa isa) {
+  return detail::crossover_for(resolved(isa), detail::Workload::OneOriginStream);
+}
 
 Status scene_shape(const Scene& scene, Isa isa, SceneShape* shape, const Camera* camera) {
   if (shape == nullptr) return {StatusCode::InvalidArgument, "scene_shape: shape is null"};
@@ -99,6 +102,8 @@ Status scene_shape(const Scene& scene, Isa isa, SceneShape* shape, const Camera*
     s.render_uses_bvh = d.bvh && detail::uses_bvh(Accel::Auto, d.sphere_count, d.huge.size(), on, detail::Workload::Render);
   }
   s.stream_uses_bvh = d.bvh && detail::uses_bvh(Accel::Auto, d.sphere_count, d.huge.size(), on, detail::Workload::Stream);
+  s.one_origin_stream_uses_bvh =
+      d.bvh && detail::uses_bvh(Accel::Auto, d.sphere_count, d.huge.size(), on, detail::Workload::OneOriginStream);
   *shape = s;
   return {};
 }

@@ -62,6 +62,11 @@ Status check_options(const char* call, const Options& options) {
   return {};
 }
 
+/// Which stream crossover Auto takes: rays from one origin or scattered ones.
+detail::Workload stream_workload(bool shared_origin) {
+  return shared_origin ? detail::Workload::OneOriginStream : detail::Workload::Stream;
+}
+
 Options one_thread(Isa isa, Method method, Accel accel) {
   Options o;
   o.isa = isa, o.method = method, o.accel = accel, o.threads = 1;
@@ -104,7 +109,7 @@ Status intersect(const Scene& scene, const Options& options, std::size_t count, 
   if (normals != 0 && normals != 3)
     return invalid("intersect: hits.ng_x, ng_y and ng_z must be all null or all set");
   if (count == 0) return {};
-  const detail::SceneView view = detail::view_of(scene.data(), options.accel, chosen, detail::Workload::Stream);
+  const detail::SceneView view = detail::view_of(scene.data(), options.accel, chosen, stream_workload(shared_origin));
   detail::SharedOriginStorage storage;
   detail::SharedOriginSpheres spheres;
   const detail::SharedOriginSpheres* shared = nullptr;
@@ -135,7 +140,7 @@ Status occluded(const Scene& scene, const Options& options, std::size_t count, c
     return s;
   if (occluded == nullptr) return invalid("occluded: occluded is null");
   if (count == 0) return {};
-  const detail::SceneView view = detail::view_of(scene.data(), options.accel, chosen, detail::Workload::Stream);
+  const detail::SceneView view = detail::view_of(scene.data(), options.accel, chosen, stream_workload(shared_origin));
   const detail::IsaKernels& k = detail::kernels(chosen);
   detail::for_stream_chunks(count, detail::stream_threads(count, options.threads),
                             [&](std::size_t b, std::size_t e, unsigned) {

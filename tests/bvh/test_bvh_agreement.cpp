@@ -42,7 +42,8 @@ TEST_P(BvhAgreement, PointsScenes) {
 }
 
 // Accel::Auto takes brute force up to the crossover `raypack info` prints
-// (bvh_stream_crossover for ray streams, bvh_crossover for renders) and the
+// (bvh_stream_crossover for ray streams, bvh_one_origin_stream_crossover for
+// streams whose rays share one origin, bvh_crossover for renders) and the
 // BVH above it: the scene view a call gets carries the tree exactly when the
 // sphere count passes the crossover of its workload. On either side Auto's
 // hits are brute force's and the BVH's, bit for bit.
@@ -50,13 +51,18 @@ TEST_P(BvhAgreement, AutoSwitchesToTheBvhJustAboveEachCrossover) {
   const Isa isa = GetParam();
   RAYPACK_SKIP_IF_UNSUPPORTED(isa);
   const std::size_t stream = bvh_stream_crossover(isa), render = bvh_crossover(isa);
+  const std::size_t one_origin = bvh_one_origin_stream_crossover(isa);
   ASSERT_LT(stream, render) << "renders cull per tile, so they cross later than streams";
-  for (std::size_t n : {stream, stream + 1, render, render + 1}) {
+  ASSERT_LT(one_origin, render) << "renders cull per tile, so they cross later than streams";
+  for (std::size_t n : {stream, stream + 1, one_origin, one_origin + 1, render, render + 1}) {
     const Scene scene = scene_of(tools::random_scene(n, 11));
     const detail::SceneData& data = scene.data();
     ASSERT_NE(data.bvh, nullptr) << n << " spheres: a committed scene has its tree";
     EXPECT_EQ(detail::view_of(data, Accel::Auto, isa, detail::Workload::Stream).bvh != nullptr, n > stream)
         << n << " spheres, ray streams, crossover " << stream;
+    EXPECT_EQ(detail::view_of(data, Accel::Auto, isa, detail::Workload::OneOriginStream).bvh != nullptr,
+              n > one_origin)
+        << n << " spheres, streams from one origin, crossover " << one_origin;
     EXPECT_EQ(detail::view_of(data, Accel::Auto, isa, detail::Workload::Render).bvh != nullptr, n > render)
         << n << " spheres, renders, crossover " << render;
     const StreamRays rays = camera_like_rays(16, -2.f, 2.f, 7.f, 5);

@@ -40,9 +40,11 @@ int print_shape(const std::string& path, const std::string& name) {
               "    spheres besides the huge outnumber that over 1000 to one: %.0f)\n",
               shape.listed_per_tile,
               shape.listed_per_tile > 0 ? double(shape.spheres - shape.huge_spheres) / shape.listed_per_tile : 0.0);
-  std::printf("  accel auto: renders %s, ray streams %s (%zu spheres besides the huge against %zu and %zu)\n",
+  std::printf("  accel auto: renders %s, ray streams %s, one-origin streams %s (%zu spheres besides the huge "
+              "against %zu, %zu and %zu)\n",
               shape.render_uses_bvh ? "bvh" : "brute", shape.stream_uses_bvh ? "bvh" : "brute",
-              shape.spheres - shape.huge_spheres, bvh_crossover(), bvh_stream_crossover());
+              shape.one_origin_stream_uses_bvh ? "bvh" : "brute", shape.spheres - shape.huge_spheres, bvh_crossover(),
+              bvh_stream_crossover(), bvh_one_origin_stream_crossover());
   return kExitOk;
 }
 
@@ -85,8 +87,10 @@ int run_info(const Args& args) {
               env ? env : "", env ? ")" : "");
   std::printf("accel auto: renders use the BVH above %zu spheres on this path (scalar: %zu), brute force up to it\n",
               bvh_crossover(), bvh_crossover(Isa::Scalar));
-  std::printf("accel auto: ray streams use the BVH above %zu spheres on this path (scalar: %zu)\n",
-              bvh_stream_crossover(), bvh_stream_crossover(Isa::Scalar));
+  std::printf("accel auto: ray streams use the BVH above %zu spheres on this path (scalar: %zu), streams from one "
+              "origin above %zu (scalar: %zu)\n",
+              bvh_stream_crossover(), bvh_stream_crossover(Isa::Scalar), bvh_one_origin_stream_crossover(),
+              bvh_one_origin_stream_crossover(Isa::Scalar));
   std::printf("accel auto: huge spheres (radius over 64x the typical) do not count\n");
   if (!scene_path.empty() || !scene_name.empty()) return print_shape(scene_path, scene_name);
   return kExitOk;

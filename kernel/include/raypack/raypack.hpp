@@ -220,8 +220,10 @@ std::string cpu_name();
 std::size_t bvh_crossover(Isa isa = Isa::Auto);
 
 /// The same for the ray-stream calls (intersect, occluded), which cull
-/// nothing per tile and so cross at fewer spheres than renders.
+/// nothing per tile and so cross at fewer spheres than renders: streams of
+/// scattered rays, and (the next) streams whose rays all share one origin.
 std::size_t bvh_stream_crossover(Isa isa = Isa::Auto);
+std::size_t bvh_one_origin_stream_crossover(Isa isa = Isa::Auto);
 
 /// What Accel::Auto looks at in a committed scene, and what it chose
 /// (docs/mixed-scales.md). Huge spheres (radius over 64 times the typical
@@ -245,7 +247,8 @@ struct SceneShape {
   /// sky), Auto renders through the BVH whatever the count.
   double listed_per_tile = 0.0;
   bool render_uses_bvh = false;      ///< Auto's choice for renders on the given ISA (of the view, if given)
-  bool stream_uses_bvh = false;      ///< and for ray streams
+  bool stream_uses_bvh = false;      ///< and for ray streams of scattered rays
+  bool one_origin_stream_uses_bvh = false;  ///< and for streams whose rays share one origin
 };
 /// The shape of a committed scene on `isa` (Auto: the path Auto picks), and
 /// with a camera (may be null), of that view.

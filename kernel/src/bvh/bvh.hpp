@@ -96,8 +96,11 @@ std::unique_ptr<Bvh> build_bvh(std::size_t count, const float* cx, const float* 
 
 /// What a call does with the scene: renders cull per 16x16 tile (brute
 /// force: tile_cull.hpp and shadow/tile_casters.hpp; the BVH: tile scenes,
-/// tile_scene.hpp), ray streams do not, so the two cross at different sizes.
-enum class Workload { Render, Stream };
+/// tile_scene.hpp), ray streams do not; streams whose rays all share one
+/// origin take brute force's per-sphere constants seen from it
+/// (shared_origin.hpp) and the BVH's groups (stream_groups.hpp), the others
+/// the BVH's walk (stream_walk.hpp). So each crosses at its own size.
+enum class Workload { Render, Stream, OneOriginStream };
 
 /// Renders of scenes with more spheres than this are faster through the BVH,
 /// per ISA: the sphere count where random-N renders (1024x768, Lambert and
@@ -109,12 +112,16 @@ inline constexpr std::size_t kBvhCrossoverAvx2 = 512;
 inline constexpr std::size_t kBvhCrossoverScalar = 128;
 /// Ray streams (intersect, occluded) cull nothing per tile, so every ray
 /// tests every sphere by brute force and the BVH pays off at far fewer
-/// spheres than in a render.
-inline constexpr std::size_t kStreamCrossoverSimd = 128;
+/// spheres than in a render: for scattered rays, where uniformly random
+/// rays through random-N's box take the same time both ways (one thread);
+/// for rays from one origin, where a 1024x200 grid of camera rays does.
+inline constexpr std::size_t kStreamCrossoverSimd = 16;
+inline constexpr std::size_t kOneOriginStreamCrossoverSimd = 64;
 inline constexpr std::size_t kStreamCrossoverScalar = 16;
 
 inline std::size_t crossover_for(Isa isa, Workload w = Workload::Render) {
   if (w == Workload::Stream) return isa == Isa::Scalar ? kStreamCrossoverScalar : kStreamCrossoverSimd;
+  if (w == Workload::OneOriginStream) return isa == Isa::Scalar ? kStreamCrossoverScalar : kOneOriginStreamCrossoverSimd;
   return isa == Isa::Scalar ? kBvhCrossoverScalar : isa == Isa::Avx2 ? kBvhCrossoverAvx2 : kBvhCrossoverAvx512;
 }
 
