@@ -97,6 +97,20 @@ inline Lane gather(const float* base, const int32_t* index) {
   }
 }
 
+/// For each 8-bit mask, the positions of its set bits in order (then zeros):
+/// the permutation that compresses 8 lanes on AVX2, which has no compress.
+struct CompressTable {
+  uint8_t lanes[256][8];
+  constexpr CompressTable() : lanes{} {
+    for (unsigned m = 0; m < 256; ++m) {
+      unsigned n = 0;
+      for (unsigned k = 0; k < 8; ++k)
+        if ((m >> k) & 1u) lanes[m][n++] = uint8_t(k);
+    }
+  }
+};
+inline constexpr CompressTable kCompressTable{};
+
 /// Writes index[k] for the set bits k of `bits` (k < kWidth<Lane>) to out in
 /// order, and returns how many; out has room for kWidth<Lane> entries.
 template <class Lane>
@@ -104,8 +118,11 @@ inline std::size_t compress_indices(uint32_t bits, const int32_t* index, int32_t
   if constexpr (kWidth<Lane> == 16) {
     _mm512_storeu_si512(out, _mm512_maskz_compress_epi32(__mmask16(bits), _mm512_loadu_si512(index)));
   } else {
-    std::size_t n = 0;
-    for (std::size_t k = 0; k < kWidth<Lane>; ++k) out[n] = index[k], n += (bits >> k) & 1u;
+    static_assert(kWidth<Lane> == 8, "a width without a compress");
+    const __m256i lanes =
+        _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(kCompressTable.lanes[bits])));
+    const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(index));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out), _mm256_permutevar8x32_epi32(v, lanes));
   }
   return std::size_t(__builtin_popcount(bits));
 }
