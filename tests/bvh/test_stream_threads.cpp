@@ -38,7 +38,7 @@ TEST_P(StreamThreads, EveryThreadCountMatchesOneThreadBruteForce) {
   RAYPACK_SKIP_IF_UNSUPPORTED(GetParam());
   const tools::SceneDesc desc = tools::random_scene(1500, 31);
   const Scene scene = scene_of(desc);
-  for (std::size_t count : {std::size_t(1), std::size_t(31), std::size_t(8192 * 2 + 5), std::size_t(9001)}) {
+  for (std::size_t count : {std::size_t(1), std::size_t(31), std::size_t(16384 * 2 + 5), std::size_t(9001)}) {
     const StreamRays rays = mixed_stream(count, 40 + count);
     for (Method m : kMethods) {
       StreamHits ref(rays.size());

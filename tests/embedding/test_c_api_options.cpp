@@ -162,8 +162,8 @@ Rays mixed_rays(const Spheres& spheres, std::size_t count) {
 TEST(CApiOptionsThreads, EveryThreadCountGivesTheOneThreadBits) {
   const Spheres spheres = random_spheres(400, 3);
   RPscene scene = make_c_scene(spheres);
-  for (std::size_t count : {std::size_t(0), std::size_t(1), std::size_t(17), std::size_t(8191),
-                            std::size_t(8193), std::size_t(2 * 8192 + 13)}) {
+  for (std::size_t count : {std::size_t(0), std::size_t(1), std::size_t(17), std::size_t(16383),
+                            std::size_t(16385), std::size_t(2 * 16384 + 13)}) {
     // One ray more than traced: the arrays are never NULL, even for count 0.
     const Rays rays = mixed_rays(spheres, count + 1);
     const RPrays view = rays.c_view();

@@ -9,10 +9,17 @@
 
 namespace raypack::detail {
 
-/// Rays in one chunk: a multiple of every packet width (1, 8, 16), so a
-/// chunk's packets are the packets a one-thread call makes, and enough work
-/// (tens of microseconds) that handing it out costs nothing in comparison.
-inline constexpr std::size_t kStreamChunkRays = 8192;
+/// The most rays in one chunk: enough work (a millisecond or so) that
+/// handing it out costs nothing in comparison, and enough scattered rays for
+/// the BVH walk's lists to share nodes (bvh/stream_walk.hpp).
+inline constexpr std::size_t kStreamChunkRays = 16384;
+
+/// Rays in each chunk of a stream of `count` rays on `threads` workers: the
+/// stream is cut into the fewest chunks of at most kStreamChunkRays that
+/// the workers can share evenly (a multiple of `threads`), all of one size
+/// but the last. Sizes are multiples of every packet width (1, 8, 16), so a
+/// chunk's packets are the packets a one-thread call makes.
+std::size_t stream_chunk_rays(std::size_t count, unsigned threads);
 
 /// Threads a stream call of `count` rays uses when asked for `threads` (0:
 /// all cores): at most one a chunk and at most the pool's max_workers().
