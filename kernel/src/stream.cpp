@@ -144,7 +144,7 @@ Status occluded(const Scene& scene, const Options& options, std::size_t count, c
   const detail::IsaKernels& k = detail::kernels(chosen);
   detail::for_stream_chunks(count, detail::stream_threads(count, options.threads),
                             [&](std::size_t b, std::size_t e, unsigned) {
-                              k.stream_occluded(view, method, b, e, rays, occluded);
+                              k.stream_occluded(view, method, shared_origin, b, e, rays, occluded);
                             });
   return {};
 }

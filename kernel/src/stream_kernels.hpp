@@ -170,7 +170,9 @@ inline void stream_nearest(const detail::SceneView& scene, bool one_origin, cons
   if (one_origin && scene.bvh != nullptr && end - begin >= kStreamGroupRays)
     return stream_nearest_groups<Method, Lane>(scene, begin, end, rays, hits);
   if constexpr (kWidth<Lane> > 1) {
-    if (scene.bvh != nullptr) return stream_nearest_walked<Method, Lane>(scene, begin, end, rays, hits);
+    // Fewer rays than a walk's shortest list would go ray by ray anyway.
+    if (scene.bvh != nullptr && end - begin >= kWalkMinRays)
+      return stream_nearest_walked<Method, Lane>(scene, begin, end, rays, hits);
   }
   stream_nearest_packets<Method, Lane>(scene, nullptr, shared, begin, end, rays, hits);
 }
@@ -227,11 +229,15 @@ __attribute__((noinline)) void stream_occluded_walked(const detail::SceneView& s
   }
 }
 
+/// Occlusion of rays [begin, end). `one_origin`: every ray of the stream
+/// starts at one origin (camera-like packets, each a tight beam), which the
+/// walk would only hand back packet by packet.
 template <class Method, class Lane>
-inline void stream_occluded(const detail::SceneView& scene, std::size_t begin, std::size_t end,
+inline void stream_occluded(const detail::SceneView& scene, bool one_origin, std::size_t begin, std::size_t end,
                             const RayStream& rays, uint8_t* occluded) {
   if constexpr (kWidth<Lane> > 1) {
-    if (scene.bvh != nullptr) return stream_occluded_walked<Method, Lane>(scene, begin, end, rays, occluded);
+    if (scene.bvh != nullptr && !one_origin && end - begin >= kWalkMinRays)
+      return stream_occluded_walked<Method, Lane>(scene, begin, end, rays, occluded);
   }
   stream_occluded_packets<Method, Lane>(scene, begin, end, rays, occluded);
 }

@@ -43,9 +43,10 @@ void intersect_entry(const detail::SceneView& scene, Method method, bool one_ori
 }
 
 template <class Lane>
-void occluded_entry(const detail::SceneView& scene, Method method, std::size_t begin,
+void occluded_entry(const detail::SceneView& scene, Method method, bool one_origin, std::size_t begin,
                     std::size_t end, const RayStream& rays, uint8_t* occluded) {
-  with_method(method, [&](auto m) { stream_occluded<decltype(m), Lane>(scene, begin, end, rays, occluded); });
+  with_method(method,
+              [&](auto m) { stream_occluded<decltype(m), Lane>(scene, one_origin, begin, end, rays, occluded); });
 }
 
 template <class Lane>

@@ -28,8 +28,9 @@ struct IsaKernels {
   /// Index of the first ray of the stream the API must refuse (count if none),
   /// and whether all rays share ray 0's origin. Pointers are not null.
   std::size_t (*first_invalid_ray)(std::size_t count, const RayStream& rays, bool* shared_origin);
-  /// Occlusion of rays [begin, end) of a validated stream.
-  void (*stream_occluded)(const SceneView& scene, Method method, std::size_t begin,
+  /// Occlusion of rays [begin, end) of a validated stream; `one_origin` as
+  /// for stream_nearest.
+  void (*stream_occluded)(const SceneView& scene, Method method, bool one_origin, std::size_t begin,
                           std::size_t end, const RayStream& rays, uint8_t* occluded);
 };
 
