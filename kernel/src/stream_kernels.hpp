@@ -170,8 +170,9 @@ inline void stream_nearest(const detail::SceneView& scene, bool one_origin, cons
   if (one_origin && scene.bvh != nullptr && end - begin >= kStreamGroupRays)
     return stream_nearest_groups<Method, Lane>(scene, begin, end, rays, hits);
   if constexpr (kWidth<Lane> > 1) {
-    // Fewer rays than a walk's shortest list would go ray by ray anyway.
-    if (scene.bvh != nullptr && end - begin >= kWalkMinRays)
+    // Fewer rays than a walk's shortest list would go ray by ray anyway;
+    // the walk's scratch holds one stream chunk.
+    if (scene.bvh != nullptr && end - begin >= kWalkMinRays && end - begin <= kWalkMaxRays)
       return stream_nearest_walked<Method, Lane>(scene, begin, end, rays, hits);
   }
   stream_nearest_packets<Method, Lane>(scene, nullptr, shared, begin, end, rays, hits);
@@ -236,7 +237,7 @@ template <class Method, class Lane>
 inline void stream_occluded(const detail::SceneView& scene, bool one_origin, std::size_t begin, std::size_t end,
                             const RayStream& rays, uint8_t* occluded) {
   if constexpr (kWidth<Lane> > 1) {
-    if (scene.bvh != nullptr && !one_origin && end - begin >= kWalkMinRays)
+    if (scene.bvh != nullptr && !one_origin && end - begin >= kWalkMinRays && end - begin <= kWalkMaxRays)
       return stream_occluded_walked<Method, Lane>(scene, begin, end, rays, occluded);
   }
   stream_occluded_packets<Method, Lane>(scene, begin, end, rays, occluded);
