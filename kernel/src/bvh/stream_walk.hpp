@@ -59,7 +59,6 @@ struct WalkScratch {
     uint32_t enters[kRows];
   } levels[kWalkMaxDepth];
   alignas(64) int32_t walking[kRows];  ///< the rows that walk
-
 };
 
 /// This thread's scratch, or null when it cannot be allocated (the caller
@@ -80,16 +79,16 @@ inline bool walks_as_packet(const detail::Bvh& bvh, const RayPacket<Lane>& r, Bo
   return beam_is_tight<Lane>(bvh, beam);
 }
 
-/// Rows [p, p + n) of the walk take a packet's nearest hit, which it found
-/// on its own.
+/// The rows of a packet's lanes, from row p on, take the nearest hit it
+/// found on its own.
 template <class Lane>
 inline void keep_packet_hit(WalkScratch& s, std::size_t p, const HitPacket<Lane>& hit) {
   store(hit.t, s.rays.t + p), store(hit.id, s.rays.id + p);
 }
 
-/// Puts lanes [0, n) of a packet at rows [p, p + n) of the walk, with the
-/// nearest hit they have so far; the `live` ones join the walk's list (its
-/// `count` entries so far).
+/// Puts a packet's lanes at rows p on of the walk, with the nearest hit they
+/// have so far; the `live` ones join the walk's list (its `count` entries so
+/// far).
 template <class Lane>
 inline void add_walk_rays(WalkScratch& s, std::size_t p, const RayPacket<Lane>& r, const BoxFrame<Lane>& f,
                           const HitPacket<Lane>& hit, MaskOf<Lane> live, std::size_t& count) {
