@@ -104,6 +104,14 @@ inline void stream_nearest_packets(const detail::SceneView& scene, const TileSce
       });
 }
 
+/// Whether rays [begin, end) go through the BVH's walk (bvh/stream_walk.hpp):
+/// a tree with nodes, at least a walk's shortest list of rays (fewer would
+/// go ray by ray anyway), and no more than its scratch holds (one chunk).
+inline bool takes_walk(const detail::SceneView& scene, std::size_t begin, std::size_t end) {
+  return scene.bvh != nullptr && !scene.bvh->nodes.empty() && end - begin >= kWalkMinRays &&
+         end - begin <= kWalkMaxRays;
+}
+
 /// Rays [begin, end) through the BVH: tight beams packet by packet, the
 /// others in one walk of the tree together (bvh/stream_walk.hpp). Out of
 /// line, as the walk's loops are large.
@@ -125,7 +133,7 @@ __attribute__((noinline)) void stream_nearest_walked(const detail::SceneView& sc
     HitPacket<Lane> hit = no_hit(ray);
     const MaskOf<Lane> live = active(ray) && first_lanes<Lane>(n);
     BoxFrame<Lane> frame;
-    if (bvh.nodes.empty() || !any(live) || walks_as_packet<Method>(bvh, ray, &frame)) {
+    if (!any(live) || walks_as_packet<Method>(bvh, ray, &frame)) {
       scene_nearest<Method>(scene, ray, hit);
       keep_packet_hit(*s, p, hit);
       continue;
@@ -170,10 +178,7 @@ inline void stream_nearest(const detail::SceneView& scene, bool one_origin, cons
   if (one_origin && scene.bvh != nullptr && end - begin >= kStreamGroupRays)
     return stream_nearest_groups<Method, Lane>(scene, begin, end, rays, hits);
   if constexpr (kWidth<Lane> > 1) {
-    // Fewer rays than a walk's shortest list would go ray by ray anyway;
-    // the walk's scratch holds one stream chunk.
-    if (scene.bvh != nullptr && end - begin >= kWalkMinRays && end - begin <= kWalkMaxRays)
-      return stream_nearest_walked<Method, Lane>(scene, begin, end, rays, hits);
+    if (takes_walk(scene, begin, end)) return stream_nearest_walked<Method, Lane>(scene, begin, end, rays, hits);
   }
   stream_nearest_packets<Method, Lane>(scene, nullptr, shared, begin, end, rays, hits);
 }
@@ -214,7 +219,7 @@ __attribute__((noinline)) void stream_occluded_walked(const detail::SceneView& s
     if constexpr (Method::kTracesCallerRay) ray = caller_packet(packet).ray;
     const MaskOf<Lane> live = active(ray) && first_lanes<Lane>(n);
     BoxFrame<Lane> frame;
-    if (bvh.nodes.empty() || !any(live) || shadow_grid_for<Method>(scene, ray, live) != nullptr ||
+    if (!any(live) || shadow_grid_for<Method>(scene, ray, live) != nullptr ||
         walks_as_packet<Method>(bvh, ray, &frame)) {
       store_flags<Lane>(scene_occluded<Method>(scene, ray), occluded + i, n);
       continue;
@@ -237,7 +242,7 @@ template <class Method, class Lane>
 inline void stream_occluded(const detail::SceneView& scene, bool one_origin, std::size_t begin, std::size_t end,
                             const RayStream& rays, uint8_t* occluded) {
   if constexpr (kWidth<Lane> > 1) {
-    if (scene.bvh != nullptr && !one_origin && end - begin >= kWalkMinRays && end - begin <= kWalkMaxRays)
+    if (!one_origin && takes_walk(scene, begin, end))
       return stream_occluded_walked<Method, Lane>(scene, begin, end, rays, occluded);
   }
   stream_occluded_packets<Method, Lane>(scene, begin, end, rays, occluded);
