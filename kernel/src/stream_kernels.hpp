@@ -145,8 +145,7 @@ __attribute__((noinline)) void stream_nearest_walked(const detail::SceneView& sc
   nearest_packets_with<Method, Lane>(scene, begin, end, rays, hits,
                                      [&](std::size_t i, const StreamPacket<Lane>&, const CallerPacket<Lane>&,
                                          const RayPacket<Lane>&, HitPacket<Lane>& hit) {
-                                       hit.t = load<Lane>(s->rays.t + (i - begin));
-                                       hit.id = load<Lane>(s->rays.id + (i - begin));
+                                       hit = walked_hit<Lane>(*s, i - begin);
                                      });
 }
 
@@ -231,7 +230,7 @@ __attribute__((noinline)) void stream_occluded_walked(const detail::SceneView& s
   StreamWalk<Method, Lane, true>(bvh, *s).run(walking);
   for (std::size_t k = 0; k < walking; ++k) {
     const int32_t p = s->walking[k];
-    occluded[begin + std::size_t(p)] = s->rays.t[p] != s->rays.tmax[p];
+    occluded[begin + std::size_t(p)] = s->rays[p][kT] != s->rays[p][kTmax];
   }
 }
 

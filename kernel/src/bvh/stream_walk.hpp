@@ -25,6 +25,7 @@
 
 #include "../hit_epilog.hpp"
 #include "../packet.hpp"
+#include "../records.hpp"
 #include "../stream/chunks.hpp"
 #include "bvh.hpp"
 #include "single.hpp"
@@ -39,18 +40,21 @@ inline constexpr std::size_t kWalkMinRays = 16;
 /// Node levels the walk keeps lists for; deeper subtrees go ray by ray.
 inline constexpr std::size_t kWalkMaxDepth = 16;
 
-/// The walk's scratch, one per thread, allocated once: the rays as SoA rows
-/// by their place in the chunk, the list of those that walk, and for each
-/// node level a ray list and which rays enter which child. About 68 bytes a
-/// ray, plus 8 a level (docs/streams.md states the total).
+/// The fields of a walk ray's record (records.hpp): first the 11 a box test
+/// reads, then the rest a leaf reads. kT and kId hold the nearest hit so far
+/// (the id as int32 bits).
+enum WalkField : std::size_t { kOx, kOy, kOz, kIx, kIy, kIz, kWx, kWy, kWz, kTmin, kT, kId, kDx, kDy, kDz, kTmax };
+/// Fields a box test reads: kOx .. kT.
+inline constexpr std::size_t kBoxFields = kT + 1;
+
+/// The walk's scratch, one per thread, allocated once: each ray's record by
+/// its place in the chunk (one cache line, which a packet reads with one load
+/// a lane), the list of those that walk, and for each node level a ray list
+/// and which rays enter which child. About 68 bytes a ray, plus 8 a level
+/// (docs/streams.md states the total).
 struct WalkScratch {
   static constexpr std::size_t kRows = kWalkMaxRays + 16;  ///< a packet of slack
-  struct Rays {
-    alignas(64) float ox[kRows], oy[kRows], oz[kRows], dx[kRows], dy[kRows], dz[kRows];
-    alignas(64) float tmin[kRows], tmax[kRows], ix[kRows], iy[kRows], iz[kRows];
-    alignas(64) float wx[kRows], wy[kRows], wz[kRows];
-    alignas(64) float t[kRows], id[kRows];  ///< the nearest hit so far (id as int32 bits)
-  } rays;
+  alignas(64) Record rays[kRows];
   struct Level {
     alignas(64) int32_t list[kRows];
     /// The lanes of each packet of the list that enter each child: packet
@@ -83,7 +87,15 @@ inline bool walks_as_packet(const detail::Bvh& bvh, const RayPacket<Lane>& r, Bo
 /// found on its own.
 template <class Lane>
 inline void keep_packet_hit(WalkScratch& s, std::size_t p, const HitPacket<Lane>& hit) {
-  store(hit.t, s.rays.t + p), store(hit.id, s.rays.id + p);
+  alignas(64) float t[kWidth<Lane>], id[kWidth<Lane>];
+  store(hit.t, t), store(hit.id, id);
+  for (std::size_t k = 0; k < kWidth<Lane>; ++k) s.rays[p + k][kT] = t[k], s.rays[p + k][kId] = id[k];
+}
+
+/// The nearest hit that rows p on of the walk ended with.
+template <class Lane>
+inline HitPacket<Lane> walked_hit(const WalkScratch& s, std::size_t p) {
+  return {record_field<Lane>(s.rays, p, kT), record_field<Lane>(s.rays, p, kId)};
 }
 
 /// Puts a packet's lanes at rows p on of the walk, with the nearest hit they
@@ -92,13 +104,9 @@ inline void keep_packet_hit(WalkScratch& s, std::size_t p, const HitPacket<Lane>
 template <class Lane>
 inline void add_walk_rays(WalkScratch& s, std::size_t p, const RayPacket<Lane>& r, const BoxFrame<Lane>& f,
                           const HitPacket<Lane>& hit, MaskOf<Lane> live, std::size_t& count) {
-  WalkScratch::Rays& w = s.rays;
-  store(r.org.x, w.ox + p), store(r.org.y, w.oy + p), store(r.org.z, w.oz + p);
-  store(r.dir.x, w.dx + p), store(r.dir.y, w.dy + p), store(r.dir.z, w.dz + p);
-  store(r.tmin, w.tmin + p), store(r.tmax, w.tmax + p);
-  store(f.inv.x, w.ix + p), store(f.inv.y, w.iy + p), store(f.inv.z, w.iz + p);
-  store(f.widen.x, w.wx + p), store(f.widen.y, w.wy + p), store(f.widen.z, w.wz + p);
-  keep_packet_hit(s, p, hit);
+  const Lane fields[kRecordFloats] = {r.org.x, r.org.y, r.org.z, f.inv.x,   f.inv.y, f.inv.z, f.widen.x, f.widen.y,
+                                      f.widen.z, r.tmin,  hit.t,   hit.id,    r.dir.x, r.dir.y, r.dir.z,   r.tmax};
+  store_records(fields, s.rays + p);
   alignas(64) int32_t rows[kWidth<Lane>];
   for (std::size_t k = 0; k < kWidth<Lane>; ++k) rows[k] = int32_t(p + k);
   count += compress_indices<Lane>(mask_bits(live), rows, s.walking + count);
@@ -118,8 +126,8 @@ class StreamWalk {
     // Children are taken in the order the mean direction meets them.
     float sum[3] = {0.f, 0.f, 0.f};
     for (std::size_t k = 0; k < count; ++k) {
-      const int32_t p = s_.walking[k];
-      sum[0] += s_.rays.dx[p], sum[1] += s_.rays.dy[p], sum[2] += s_.rays.dz[p];
+      const float* ray = s_.rays[s_.walking[k]];
+      sum[0] += ray[kDx], sum[1] += ray[kDy], sum[2] += ray[kDz];
     }
     for (int k = 0; k < 3; ++k) sign_[k] = sum[k] < 0.f ? -1.f : 1.f;
     pad(s_.walking, count);
@@ -141,15 +149,13 @@ class StreamWalk {
     const detail::BvhNode& node = bvh_.nodes[ref];
     const std::size_t children = node.count;
     WalkScratch::Level& level = s_.levels[depth];
-    const WalkScratch::Rays& r = s_.rays;
     using xsimd::max;
     using xsimd::min;
     for (std::size_t g = 0; g < n; g += W) {
-      const int32_t* index = list + g;
-      const Lane ox = gather<Lane>(r.ox, index), oy = gather<Lane>(r.oy, index), oz = gather<Lane>(r.oz, index);
-      const Lane ix = gather<Lane>(r.ix, index), iy = gather<Lane>(r.iy, index), iz = gather<Lane>(r.iz, index);
-      const Lane wx = gather<Lane>(r.wx, index), wy = gather<Lane>(r.wy, index), wz = gather<Lane>(r.wz, index);
-      const Lane tmin = gather<Lane>(r.tmin, index), t = gather<Lane>(r.t, index);
+      Lane f[kBoxFields];
+      load_records(s_.rays, list + g, f);
+      const Lane &ox = f[kOx], &oy = f[kOy], &oz = f[kOz], &ix = f[kIx], &iy = f[kIy], &iz = f[kIz];
+      const Lane &wx = f[kWx], &wy = f[kWy], &wz = f[kWz], &tmin = f[kTmin], &t = f[kT];
       const MaskOf<Lane> live = first_lanes<Lane>(n - g);
       uint32_t* enters = level.enters + (g / W) * detail::kBvhWidth;
       for (std::size_t c = 0; c < children; ++c) {
@@ -185,16 +191,15 @@ class StreamWalk {
 
   /// A leaf's spheres against packets of the list's rays.
   void leaf(uint32_t ref, const int32_t* list, std::size_t n) {
-    WalkScratch::Rays& r = s_.rays;
+    Record* r = s_.rays;
     const detail::BvhLeafSpheres& spheres = bvh_.spheres;
     const uint32_t first = detail::BvhRef::first(ref), count = detail::BvhRef::count(ref);
     for (std::size_t g = 0; g < n; g += W) {
       const int32_t* index = list + g;
-      const RayPacket<Lane> ray = {{gather<Lane>(r.ox, index), gather<Lane>(r.oy, index), gather<Lane>(r.oz, index)},
-                                   {gather<Lane>(r.dx, index), gather<Lane>(r.dy, index), gather<Lane>(r.dz, index)},
-                                   gather<Lane>(r.tmin, index),
-                                   gather<Lane>(r.tmax, index)};
-      const Lane bound = gather<Lane>(r.t, index);
+      Lane f[kRecordFloats];
+      load_records(r, index, f);
+      const RayPacket<Lane> ray = {{f[kOx], f[kOy], f[kOz]}, {f[kDx], f[kDy], f[kDz]}, f[kTmin], f[kTmax]};
+      const Lane& bound = f[kT];
       bool changed = false;
       alignas(64) float t[W], id[W];
       if constexpr (kAnyHit) {
@@ -212,7 +217,7 @@ class StreamWalk {
         store(select(blocked, ninf, bound), t);
       } else {
         const MaskOf<Lane> live = first_lanes<Lane>(n - g);
-        HitPacket<Lane> hit = {bound, gather<Lane>(r.id, index)};
+        HitPacket<Lane> hit = {bound, f[kId]};
         Lane t_bound_with_ties = next_up(hit.t);  // accepts t == hit.t, for the index tie rule
         for (uint32_t i = first; i < first + count; ++i) {
           Lane th = ray.tmax;  // set by intersect where it returns a hit
@@ -227,31 +232,30 @@ class StreamWalk {
       }
       if (!changed) continue;
       for (std::size_t k = 0; k < W && g + k < n; ++k) {
-        r.t[index[k]] = t[k];
-        if constexpr (!kAnyHit) r.id[index[k]] = id[k];
+        r[index[k]][kT] = t[k];
+        if constexpr (!kAnyHit) r[index[k]][kId] = id[k];
       }
     }
   }
 
   /// The subtree `ref` for each ray of the list alone (single.hpp).
   void one_by_one(uint32_t ref, const int32_t* list, std::size_t n) {
-    WalkScratch::Rays& r = s_.rays;
     for (std::size_t k = 0; k < n; ++k) {
-      const int32_t p = list[k];
+      float* r = s_.rays[list[k]];
       if constexpr (kAnyHit) {
-        if (r.t[p] != r.tmax[p]) continue;  // blocked already
+        if (r[kT] != r[kTmax]) continue;  // blocked already
       }
-      const SingleRay s{{{r.ox[p], r.oy[p], r.oz[p]}, {r.dx[p], r.dy[p], r.dz[p]}, r.tmin[p], r.tmax[p]},
-                        {r.ix[p], r.iy[p], r.iz[p]},
-                        {r.wx[p], r.wy[p], r.wz[p]},
-                        {r.ix[p] < 0.f, r.iy[p] < 0.f, r.iz[p] < 0.f},
+      const SingleRay s{{{r[kOx], r[kOy], r[kOz]}, {r[kDx], r[kDy], r[kDz]}, r[kTmin], r[kTmax]},
+                        {r[kIx], r[kIy], r[kIz]},
+                        {r[kWx], r[kWy], r[kWz]},
+                        {r[kIx] < 0.f, r[kIy] < 0.f, r[kIz] < 0.f},
                         false};
       if constexpr (kAnyHit) {
-        if (single_occluded<Method, ChildLane<Lane>>(bvh_, s, -1, ref)) r.t[p] = -std::numeric_limits<float>::infinity();
+        if (single_occluded<Method, ChildLane<Lane>>(bvh_, s, -1, ref)) r[kT] = -std::numeric_limits<float>::infinity();
       } else {
-        int32_t id = bits_id(r.id[p]);
-        single_nearest<Method, ChildLane<Lane>>(bvh_, s, r.t[p], id, ref);
-        r.id[p] = id_bits(id);
+        int32_t id = bits_id(r[kId]);
+        single_nearest<Method, ChildLane<Lane>>(bvh_, s, r[kT], id, ref);
+        r[kId] = id_bits(id);
       }
     }
   }
