@@ -112,6 +112,49 @@ inline bool takes_walk(const detail::SceneView& scene, std::size_t begin, std::s
          end - begin <= kWalkMaxRays;
 }
 
+/// Packet i of the stream (n rays) at rows i - begin of the walk: with the
+/// nearest hit of the huge spheres, its live rays join the walk's list. A
+/// packet with no live ray or with per-box margins, or (`tight_as_packet`)
+/// a tight beam, goes through the tree as a packet instead and keeps its hit.
+template <class Method, class Lane>
+inline void join_walk(const detail::SceneView& scene, const RayStream& rays, std::size_t i, std::size_t n,
+                      std::size_t begin, bool tight_as_packet, WalkScratch& s, std::size_t& walking) {
+  constexpr bool kCaller = Method::kTracesCallerRay;
+  const detail::Bvh& bvh = *scene.bvh;
+  const StreamPacket<Lane> packet = load_stream_packet<Lane>(rays, i, n);
+  CallerPacket<Lane> caller;
+  if constexpr (kCaller) caller = caller_packet(packet);
+  const RayPacket<Lane>& ray = kCaller ? caller.ray : packet.unit;
+  HitPacket<Lane> hit = no_hit(ray);
+  const MaskOf<Lane> live = active(ray) && first_lanes<Lane>(n);
+  BoxFrame<Lane> frame;
+  bool as_packet = !any(live);
+  if (!as_packet && tight_as_packet) {
+    as_packet = walks_as_packet<Method>(bvh, ray, &frame);
+  } else if (!as_packet) {
+    frame = box_frame<Method>(bvh, ray);
+    as_packet = frame.local;
+  }
+  if (as_packet) {
+    scene_nearest<Method>(scene, ray, hit);
+    keep_packet_hit(s, i - begin, hit);
+    return;
+  }
+  if (bvh.huge_count != 0) huge_nearest<Method>(bvh, ray, hit);
+  add_walk_rays(s, i - begin, ray, frame, hit, live, walking);
+}
+
+/// Rays [from, to) of a walk over rays from `begin` take the hits it found.
+template <class Method, class Lane>
+inline void finish_walked(const detail::SceneView& scene, const WalkScratch& s, std::size_t begin, std::size_t from,
+                          std::size_t to, const RayStream& rays, const HitStream& hits) {
+  nearest_packets_with<Method, Lane>(scene, from, to, rays, hits,
+                                     [&](std::size_t i, const StreamPacket<Lane>&, const CallerPacket<Lane>&,
+                                         const RayPacket<Lane>&, HitPacket<Lane>& hit) {
+                                       hit = walked_hit<Lane>(s, i - begin);
+                                     });
+}
+
 /// Rays [begin, end) through the BVH: tight beams packet by packet, the
 /// others in one walk of the tree together (bvh/stream_walk.hpp). Out of
 /// line, as the walk's loops are large.
@@ -119,52 +162,68 @@ template <class Method, class Lane>
 __attribute__((noinline)) void stream_nearest_walked(const detail::SceneView& scene, std::size_t begin,
                                                      std::size_t end, const RayStream& rays, const HitStream& hits) {
   constexpr std::size_t W = kWidth<Lane>;
-  constexpr bool kCaller = Method::kTracesCallerRay;
   WalkScratch* s = walk_scratch();
   if (s == nullptr) return stream_nearest_packets<Method, Lane>(scene, nullptr, nullptr, begin, end, rays, hits);
-  const detail::Bvh& bvh = *scene.bvh;
   std::size_t walking = 0;
-  for (std::size_t i = begin; i < end; i += W) {
-    const std::size_t n = std::min(W, end - i), p = i - begin;
-    const StreamPacket<Lane> packet = load_stream_packet<Lane>(rays, i, n);
-    CallerPacket<Lane> caller;
-    if constexpr (kCaller) caller = caller_packet(packet);
-    const RayPacket<Lane>& ray = kCaller ? caller.ray : packet.unit;
-    HitPacket<Lane> hit = no_hit(ray);
-    const MaskOf<Lane> live = active(ray) && first_lanes<Lane>(n);
-    BoxFrame<Lane> frame;
-    if (!any(live) || walks_as_packet<Method>(bvh, ray, &frame)) {
-      scene_nearest<Method>(scene, ray, hit);
-      keep_packet_hit(*s, p, hit);
-      continue;
-    }
-    if (bvh.huge_count != 0) huge_nearest<Method>(bvh, ray, hit);
-    add_walk_rays(*s, p, ray, frame, hit, live, walking);
-  }
-  StreamWalk<Method, Lane, false>(bvh, *s).run(walking);
-  nearest_packets_with<Method, Lane>(scene, begin, end, rays, hits,
-                                     [&](std::size_t i, const StreamPacket<Lane>&, const CallerPacket<Lane>&,
-                                         const RayPacket<Lane>&, HitPacket<Lane>& hit) {
-                                       hit = walked_hit<Lane>(*s, i - begin);
-                                     });
+  for (std::size_t i = begin; i < end; i += W)
+    join_walk<Method, Lane>(scene, rays, i, std::min(W, end - i), begin, true, *s, walking);
+  StreamWalk<Method, Lane, false>(*scene.bvh, *s).run(walking);
+  finish_walked<Method, Lane>(scene, *s, begin, begin, end, rays, hits);
 }
 
 /// Rays [begin, end), all from ray `begin`'s origin, through the BVH in
-/// groups, each over the spheres its pyramid reaches (stream_groups.hpp);
-/// a group whose pyramid is too wide or lists too many goes packet by packet
-/// through the tree. Out of line: its sphere list stays off the stack of
-/// the other streams.
+/// groups, each over the spheres its pyramid reaches (stream_groups.hpp).
+/// The groups whose pyramid is too wide or lists too many go through the
+/// tree in one walk together (bvh/stream_walk.hpp), or packet by packet
+/// where the range is no walk's. Out of line: its sphere list stays off
+/// the stack of the other streams.
 template <class Method, class Lane>
 __attribute__((noinline)) void stream_nearest_groups(const detail::SceneView& scene, std::size_t begin,
                                                      std::size_t end, const RayStream& rays, const HitStream& hits) {
-  static_assert(kStreamGroupRays % kWidth<Lane> == 0, "groups of whole packets");
+  constexpr std::size_t W = kWidth<Lane>;
+  static_assert(kStreamGroupRays % W == 0, "groups of whole packets");
   const float origin[3] = {rays.org_x[begin], rays.org_y[begin], rays.org_z[begin]};
+  const detail::Bvh& bvh = *scene.bvh;
+  WalkScratch* s = nullptr;
+  if constexpr (W > 1) {
+    if (takes_walk(scene, begin, end)) s = walk_scratch();
+  }
   TileScene tile;
+  std::size_t walking = 0;
+  bool walked[kWalkMaxRays / kStreamGroupRays] = {};  // which groups joined the walk
+  // After m groups in a row found no list, the next 2^m - 1 join the walk
+  // without a try: where lists overflow they overflow over whole regions.
+  constexpr std::size_t kMaxBackoff = 4;
+  std::size_t misses = 0, skip = 0;
   for (std::size_t g = begin; g < end; g += kStreamGroupRays) {
     const std::size_t group_end = std::min(end, g + kStreamGroupRays);
-    const TilePlanes planes = group_planes<Method, Lane>(rays, g, group_end);
-    const bool listed = planes.valid && bvh_tile_scene<Method, Lane>(*scene.bvh, origin, planes, tile);
-    stream_nearest_packets<Method, Lane>(scene, listed ? &tile : nullptr, nullptr, g, group_end, rays, hits);
+    bool listed = false;
+    if (skip == 0) {
+      const TilePlanes planes = group_planes<Method, Lane>(rays, g, group_end);
+      listed = planes.valid && bvh_tile_scene<Method, Lane>(bvh, origin, planes, tile);
+      misses = listed ? 0 : misses + 1;
+      if (s != nullptr && !listed) skip = (std::size_t(1) << std::min<std::size_t>(misses, kMaxBackoff)) - 1;
+    } else {
+      --skip;
+    }
+    if (listed || s == nullptr) {
+      stream_nearest_packets<Method, Lane>(scene, listed ? &tile : nullptr, nullptr, g, group_end, rays, hits);
+      continue;
+    }
+    // The group joins the walk, every packet of it: rays from one origin
+    // share the walk's lists far down the tree.
+    if constexpr (W > 1) {
+      for (std::size_t i = g; i < group_end; i += W)
+        join_walk<Method, Lane>(scene, rays, i, std::min(W, group_end - i), begin, false, *s, walking);
+      walked[(g - begin) / kStreamGroupRays] = true;
+    }
+  }
+  if constexpr (W > 1) {
+    if (s == nullptr) return;
+    StreamWalk<Method, Lane, false>(bvh, *s).run(walking);
+    for (std::size_t g = begin; g < end; g += kStreamGroupRays)
+      if (walked[(g - begin) / kStreamGroupRays])
+        finish_walked<Method, Lane>(scene, *s, begin, g, std::min(end, g + kStreamGroupRays), rays, hits);
   }
 }
 
