@@ -1,6 +1,7 @@
 // The ray-stream API: checks caller rays, then cuts the stream into chunks
 // for the worker threads (stream/chunks.hpp), each traced by the chosen ISA's
 // stream kernels, which cut it into packets.
+#include <atomic>
 #include <cmath>
 #include <new>
 #include <sstream>
@@ -14,17 +15,45 @@ namespace {
 
 Status invalid(const std::string& m) { return {StatusCode::InvalidArgument, m}; }
 
-/// Checks the stream's pointers, then its rays with the ISA's one vector pass;
-/// only a bad ray is looked at again here, to say which field is wrong.
+/// The first ray of [0, count) the ISA's vector pass rejects (count if
+/// none), and whether every ray starts where ray 0 does. The pass runs on
+/// the call's threads, a chunk each (it reads every ray once, which on one
+/// thread would be the serial part of a threaded call): a chunk's rays all
+/// start where its first does, and its first where ray 0 does.
+std::size_t first_invalid_ray(const detail::IsaKernels& k, std::size_t count, const RayStream& rays,
+                              unsigned threads, bool* shared_origin) {
+  if (threads <= 1) return k.first_invalid_ray(count, rays, shared_origin);
+  std::atomic<std::size_t> first_bad{count};
+  std::atomic<bool> shared{true};
+  detail::for_stream_chunks(count, threads, [&](std::size_t b, std::size_t e, unsigned) {
+    const RayStream chunk = {rays.org_x + b, rays.org_y + b, rays.org_z + b, rays.dir_x + b,
+                             rays.dir_y + b, rays.dir_z + b, rays.tnear + b, rays.tfar + b};
+    bool same = false;
+    const std::size_t i = k.first_invalid_ray(e - b, chunk, &same);
+    if (i != e - b) {
+      std::size_t seen = first_bad.load();
+      while (b + i < seen && !first_bad.compare_exchange_weak(seen, b + i)) {
+      }
+    }
+    same = same && rays.org_x[b] == rays.org_x[0] && rays.org_y[b] == rays.org_y[0] && rays.org_z[b] == rays.org_z[0];
+    if (!same) shared.store(false);
+  });
+  *shared_origin = shared.load();
+  return first_bad.load();
+}
+
+/// Checks the stream's pointers, then its rays with the ISA's one vector pass
+/// (on `threads` threads); only a bad ray is looked at again here, to say
+/// which field is wrong.
 Status check_rays(const char* call, const detail::IsaKernels& k, std::size_t count, const RayStream* rays,
-                  bool* shared_origin) {
+                  unsigned threads, bool* shared_origin) {
   if (rays == nullptr) return invalid(std::string(call) + ": rays is null");
   const char* names[8] = {"org_x", "org_y", "org_z", "dir_x", "dir_y", "dir_z", "tnear", "tfar"};
   const float* arrays[8] = {rays->org_x, rays->org_y, rays->org_z, rays->dir_x,
                             rays->dir_y, rays->dir_z, rays->tnear, rays->tfar};
   for (int a = 0; a < 8; ++a)
     if (arrays[a] == nullptr) return invalid(std::string(call) + ": rays." + names[a] + " is null");
-  const std::size_t i = k.first_invalid_ray(count, *rays, shared_origin);
+  const std::size_t i = first_invalid_ray(k, count, *rays, threads, shared_origin);
   if (i == count) return {};
   std::ostringstream s;
   s << call << ": ";
@@ -42,12 +71,12 @@ Status check_rays(const char* call, const detail::IsaKernels& k, std::size_t cou
 }
 
 Status prepare(const char* call, const Scene& scene, Isa isa, Method method, std::size_t count,
-               const RayStream* rays, Isa* chosen, bool* shared_origin) {
+               const RayStream* rays, unsigned threads, Isa* chosen, bool* shared_origin) {
   if (!scene.committed()) return {StatusCode::NotCommitted, std::string(call) + ": scene is not committed"};
   if (int(method) < 0 || int(method) > int(Method::Precise))
     return invalid(std::string(call) + ": method " + std::to_string(int(method)) + " is unknown");
   if (Status s = resolve_isa(isa, chosen); !s.ok()) return s;
-  return check_rays(call, detail::kernels(*chosen), count, rays, shared_origin);
+  return check_rays(call, detail::kernels(*chosen), count, rays, threads, shared_origin);
 }
 
 /// Streams at least this long whose rays share one origin get the per-sphere
@@ -101,7 +130,9 @@ Status intersect(const Scene& scene, const Options& options, std::size_t count, 
   const Method method = options.method;
   Isa chosen;
   bool shared_origin = false;
-  if (Status s = prepare("intersect", scene, options.isa, method, count, &rays, &chosen, &shared_origin); !s.ok())
+  const unsigned threads = detail::stream_threads(count, options.threads);
+  if (Status s = prepare("intersect", scene, options.isa, method, count, &rays, threads, &chosen, &shared_origin);
+      !s.ok())
     return s;
   if (hits.t == nullptr) return invalid("intersect: hits.t is null");
   if (hits.sphere == nullptr) return invalid("intersect: hits.sphere is null");
@@ -123,7 +154,7 @@ Status intersect(const Scene& scene, const Options& options, std::size_t count, 
     }
   }
   const detail::IsaKernels& k = detail::kernels(chosen);
-  detail::for_stream_chunks(count, detail::stream_threads(count, options.threads),
+  detail::for_stream_chunks(count, threads,
                             [&](std::size_t b, std::size_t e, unsigned) {
                               k.stream_nearest(view, method, shared_origin, shared, b, e, rays, hits);
                             });
@@ -136,13 +167,15 @@ Status occluded(const Scene& scene, const Options& options, std::size_t count, c
   const Method method = options.method;
   Isa chosen;
   bool shared_origin = false;
-  if (Status s = prepare("occluded", scene, options.isa, method, count, &rays, &chosen, &shared_origin); !s.ok())
+  const unsigned threads = detail::stream_threads(count, options.threads);
+  if (Status s = prepare("occluded", scene, options.isa, method, count, &rays, threads, &chosen, &shared_origin);
+      !s.ok())
     return s;
   if (occluded == nullptr) return invalid("occluded: occluded is null");
   if (count == 0) return {};
   const detail::SceneView view = detail::view_of(scene.data(), options.accel, chosen, stream_workload(shared_origin));
   const detail::IsaKernels& k = detail::kernels(chosen);
-  detail::for_stream_chunks(count, detail::stream_threads(count, options.threads),
+  detail::for_stream_chunks(count, threads,
                             [&](std::size_t b, std::size_t e, unsigned) {
                               k.stream_occluded(view, method, shared_origin, b, e, rays, occluded);
                             });

@@ -135,6 +135,57 @@ TEST_F(CApiOptionsArgs, SceneAndArraysAreChecked) {
     EXPECT_TRUE(refused(rp_intersect_with(scene_, &o, bad.size(), &bad_view, &many_out), {"rays.dir_y[7001] is nan"}));
     EXPECT_TRUE(many.untouched());
   }
+  // Streams of several chunks are checked on the call's threads, a chunk
+  // each: the first bad ray is still the one named, wherever the later
+  // ones lie, and nothing is written.
+  Rays chunked = random_rays(5 * 16384 + 77, 6);
+  chunked.tfar[4 * 16384 + 5] = std::numeric_limits<float>::quiet_NaN();
+  chunked.dir_x[3 * 16384 + 9] = std::numeric_limits<float>::infinity();
+  chunked.org_z[2 * 16384 + 1] = -std::numeric_limits<float>::infinity();
+  const RPrays chunked_view = chunked.c_view();
+  Hits chunked_hits(chunked.size());
+  RPhits chunked_out = chunked_hits.c_view();
+  std::vector<uint8_t> chunked_blocked(chunked.size(), 9);
+  const std::string first = "rays.org_z[" + std::to_string(2 * 16384 + 1) + "] is -inf";
+  for (uint32_t threads : {1u, 2u, 3u, 0u}) {
+    o.threads = threads;
+    EXPECT_TRUE(refused(rp_intersect_with(scene_, &o, chunked.size(), &chunked_view, &chunked_out), {first.c_str()}));
+    EXPECT_TRUE(chunked_hits.untouched());
+    EXPECT_TRUE(refused(rp_occluded_with(scene_, &o, chunked.size(), &chunked_view, chunked_blocked.data()),
+                        {first.c_str()}));
+    EXPECT_EQ(chunked_blocked, std::vector<uint8_t>(chunked.size(), 9));
+  }
+}
+
+// A stream whose chunks each start from one point, but not from one point
+// all together, is no one-origin stream on any thread count: brute force's
+// camera constants would be built for ray 0's origin only.
+TEST(CApiOptionsThreads, ChunksFromDifferentOriginsAreNoOneOriginStream) {
+  const Spheres spheres = random_spheres(40, 4);
+  RPscene scene = make_c_scene(spheres);
+  const std::size_t count = 4 * 16384;
+  Rays rays = random_rays(count, 12);
+  for (std::size_t i = 0; i < count; ++i) {
+    const float shift = i < count / 2 ? 0.f : 3.f;
+    rays.org_x[i] = shift, rays.org_y[i] = 1.f - shift, rays.org_z[i] = 20.f;
+  }
+  const RPrays view = rays.c_view();
+  RPoptions o;
+  rp_options_init(&o);
+  o.accel = RP_ACCEL_BRUTE, o.threads = 1;
+  Hits ref(count);
+  RPhits ref_out = ref.c_view();
+  ASSERT_EQ(rp_intersect_with(scene, &o, count, &view, &ref_out), RP_OK) << rp_last_error();
+  for (uint32_t threads : {2u, 4u}) {
+    o.threads = threads;
+    Hits hits(count);
+    RPhits out = hits.c_view();
+    ASSERT_EQ(rp_intersect_with(scene, &o, count, &view, &out), RP_OK) << rp_last_error();
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < count; ++i) differ += hits.sphere[i] != ref.sphere[i] || bits(hits.t[i]) != bits(ref.t[i]);
+    EXPECT_EQ(differ, 0u) << "threads " << threads;
+  }
+  rp_scene_release(scene);
 }
 
 /// The stream of the thread tests: incoherent rays (random ranges, some
