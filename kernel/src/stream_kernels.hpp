@@ -172,34 +172,38 @@ __attribute__((noinline)) void stream_nearest_walked(const detail::SceneView& sc
 }
 
 /// Rays [begin, end), all from ray `begin`'s origin, through the BVH in
-/// groups, each over the spheres its pyramid reaches (stream_groups.hpp).
-/// The groups whose pyramid is too wide or lists too many go through the
-/// tree in one walk together (bvh/stream_walk.hpp), or packet by packet
-/// where the range is no walk's. Out of line: its sphere list stays off
-/// the stack of the other streams.
+/// groups, each over the spheres its pyramid reaches (stream_groups.hpp):
+/// patches of rows where the rays come in image rows, runs of consecutive
+/// rays otherwise. The groups whose pyramid is too wide or lists too many
+/// go through the tree in one walk together (bvh/stream_walk.hpp), or
+/// packet by packet where the range is no walk's. Out of line: its sphere
+/// list stays off the stack of the other streams.
 template <class Method, class Lane>
 __attribute__((noinline)) void stream_nearest_groups(const detail::SceneView& scene, std::size_t begin,
                                                      std::size_t end, const RayStream& rays, const HitStream& hits) {
   constexpr std::size_t W = kWidth<Lane>;
-  static_assert(kStreamGroupRays % W == 0, "groups of whole packets");
+  static_assert(kPatchCols % W == 0, "groups of whole packets");
   const float origin[3] = {rays.org_x[begin], rays.org_y[begin], rays.org_z[begin]};
   const detail::Bvh& bvh = *scene.bvh;
   WalkScratch* s = nullptr;
   if constexpr (W > 1) {
     if (takes_walk(scene, begin, end)) s = walk_scratch();
   }
+  const RayRows rows = find_rows<Lane>(rays, begin, end);
   TileScene tile;
-  std::size_t walking = 0;
-  bool walked[kWalkMaxRays / kStreamGroupRays] = {};  // which groups joined the walk
+  std::size_t walking = 0, group_index = 0;
+  // Which groups joined the walk: there is at most one group per 32 rays
+  // (a band of rows kPatchCols + 1 rays long), and two partial ones.
+  bool walked[kWalkMaxRays / 32 + 2] = {};
   // After m groups in a row found no list, the next 2^m - 1 join the walk
   // without a try: where lists overflow they overflow over whole regions.
   constexpr std::size_t kMaxBackoff = 4;
   std::size_t misses = 0, skip = 0;
-  for (std::size_t g = begin; g < end; g += kStreamGroupRays) {
-    const std::size_t group_end = std::min(end, g + kStreamGroupRays);
+  for_each_group(rows, begin, end, [&](const RayGroup& group) {
+    const std::size_t index = group_index++;
     bool listed = false;
     if (skip == 0) {
-      const TilePlanes planes = group_planes<Method, Lane>(rays, g, group_end);
+      const TilePlanes planes = group_planes<Method, Lane>(rays, group);
       listed = planes.valid && bvh_tile_scene<Method, Lane>(bvh, origin, planes, tile);
       misses = listed ? 0 : misses + 1;
       if (s != nullptr && !listed) skip = (std::size_t(1) << std::min<std::size_t>(misses, kMaxBackoff)) - 1;
@@ -207,23 +211,29 @@ __attribute__((noinline)) void stream_nearest_groups(const detail::SceneView& sc
       --skip;
     }
     if (listed || s == nullptr) {
-      stream_nearest_packets<Method, Lane>(scene, listed ? &tile : nullptr, nullptr, g, group_end, rays, hits);
-      continue;
+      for (std::size_t r = 0; r < group.count; ++r)
+        stream_nearest_packets<Method, Lane>(scene, listed ? &tile : nullptr, nullptr, group.runs[r].begin,
+                                             group.runs[r].end, rays, hits);
+      return;
     }
     // The group joins the walk, every packet of it: rays from one origin
     // share the walk's lists far down the tree.
     if constexpr (W > 1) {
-      for (std::size_t i = g; i < group_end; i += W)
-        join_walk<Method, Lane>(scene, rays, i, std::min(W, group_end - i), begin, false, *s, walking);
-      walked[(g - begin) / kStreamGroupRays] = true;
+      for (std::size_t r = 0; r < group.count; ++r)
+        for (std::size_t i = group.runs[r].begin; i < group.runs[r].end; i += W)
+          join_walk<Method, Lane>(scene, rays, i, std::min(W, group.runs[r].end - i), begin, false, *s, walking);
+      walked[index] = true;
     }
-  }
+  });
   if constexpr (W > 1) {
     if (s == nullptr) return;
     StreamWalk<Method, Lane, false>(bvh, *s).run(walking);
-    for (std::size_t g = begin; g < end; g += kStreamGroupRays)
-      if (walked[(g - begin) / kStreamGroupRays])
-        finish_walked<Method, Lane>(scene, *s, begin, g, std::min(end, g + kStreamGroupRays), rays, hits);
+    group_index = 0;
+    for_each_group(rows, begin, end, [&](const RayGroup& group) {
+      if (!walked[group_index++]) return;
+      for (std::size_t r = 0; r < group.count; ++r)
+        finish_walked<Method, Lane>(scene, *s, begin, group.runs[r].begin, group.runs[r].end, rays, hits);
+    });
   }
 }
 
