@@ -137,11 +137,11 @@ inline void join_walk(const detail::SceneView& scene, const RayStream& rays, std
   }
   if (as_packet) {
     scene_nearest<Method>(scene, ray, hit);
-    keep_packet_hit(s, i - begin, hit);
+    keep_packet_hit(s, i - begin, n, hit);
     return;
   }
   if (bvh.huge_count != 0) huge_nearest<Method>(bvh, ray, hit);
-  add_walk_rays(s, i - begin, ray, frame, hit, live, walking);
+  add_walk_rays(s, i - begin, n, ray, frame, hit, live, walking);
 }
 
 /// Rays [from, to) of a walk over rays from `begin` take the hits it found.
@@ -294,7 +294,7 @@ __attribute__((noinline)) void stream_occluded_walked(const detail::SceneView& s
     }
     const MaskOf<Lane> blocked = bvh.huge_count != 0 ? huge_occluded<Method>(bvh, ray, -1) : no_lanes<Lane>();
     store_flags<Lane>(blocked, occluded + i, n);
-    add_walk_rays(*s, p, ray, frame, HitPacket<Lane>{ray.tmax, Lane(0.f)}, live && lanes_not(blocked), walking);
+    add_walk_rays(*s, p, n, ray, frame, HitPacket<Lane>{ray.tmax, Lane(0.f)}, live && lanes_not(blocked), walking);
   }
   StreamWalk<Method, Lane, true>(bvh, *s).run(walking);
   for (std::size_t k = 0; k < walking; ++k) {

@@ -76,6 +76,16 @@ TEST_P(StreamGroups, RowMajorCameraRaysGoAsPatches) {
       EXPECT_GT(hits, rays.size() / 8) << desc.name << ": the rays should hit something";
     }
   }
+  // A dense scene and a wide view: patches overflow their lists and join
+  // the walk, next to patches of the same band that do not, in rows whose
+  // length is no multiple of a packet (a row's last packet is partial and
+  // must not touch the next row's rays).
+  const tools::SceneDesc dense = tools::random_scene(20000, 5);
+  const Scene dense_scene = scene_of(dense);
+  for (uint32_t width : {17u, 90u}) {
+    const StreamRays rays = one_eye_rays(width, 3000 / width, eye, 0.5f, false, false);
+    expect_bvh_matches_brute(dense_scene, isa, Method::Stable, rays, dense.name + " dense rows " + std::to_string(width));
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Isas, StreamGroups, ::testing::ValuesIn(kAllIsas), IsaName());

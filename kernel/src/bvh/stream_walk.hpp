@@ -17,6 +17,7 @@
 // boxes, or spheres, under its new t.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -83,13 +84,15 @@ inline bool walks_as_packet(const detail::Bvh& bvh, const RayPacket<Lane>& r, Bo
   return beam_is_tight<Lane>(bvh, beam);
 }
 
-/// The rows of a packet's lanes, from row p on, take the nearest hit it
-/// found on its own.
+/// Rows p to p + n - 1, a packet's first n lanes, take the nearest hit it
+/// found on its own. Rows past them are left alone: in a chunk whose groups
+/// are patches of image rows (stream_groups.hpp), they can be rays of the
+/// next row that another packet put there.
 template <class Lane>
-inline void keep_packet_hit(WalkScratch& s, std::size_t p, const HitPacket<Lane>& hit) {
+inline void keep_packet_hit(WalkScratch& s, std::size_t p, std::size_t n, const HitPacket<Lane>& hit) {
   alignas(64) float t[kWidth<Lane>], id[kWidth<Lane>];
   store(hit.t, t), store(hit.id, id);
-  for (std::size_t k = 0; k < kWidth<Lane>; ++k) s.rays[p + k][kT] = t[k], s.rays[p + k][kId] = id[k];
+  for (std::size_t k = 0; k < n; ++k) s.rays[p + k][kT] = t[k], s.rays[p + k][kId] = id[k];
 }
 
 /// The nearest hit that rows p on of the walk ended with.
@@ -98,15 +101,22 @@ inline HitPacket<Lane> walked_hit(const WalkScratch& s, std::size_t p) {
   return {record_field<Lane>(s.rays, p, kT), record_field<Lane>(s.rays, p, kId)};
 }
 
-/// Puts a packet's lanes at rows p on of the walk, with the nearest hit they
-/// have so far; the `live` ones join the walk's list (its `count` entries so
-/// far).
+/// Puts a packet's first n lanes at rows p to p + n - 1 of the walk (as
+/// keep_packet_hit, no row past them), with the nearest hit they have so
+/// far; the `live` ones (n at most) join the walk's list (its `count`
+/// entries so far).
 template <class Lane>
-inline void add_walk_rays(WalkScratch& s, std::size_t p, const RayPacket<Lane>& r, const BoxFrame<Lane>& f,
-                          const HitPacket<Lane>& hit, MaskOf<Lane> live, std::size_t& count) {
+inline void add_walk_rays(WalkScratch& s, std::size_t p, std::size_t n, const RayPacket<Lane>& r,
+                          const BoxFrame<Lane>& f, const HitPacket<Lane>& hit, MaskOf<Lane> live, std::size_t& count) {
   const Lane fields[kRecordFloats] = {r.org.x, r.org.y, r.org.z, f.inv.x,   f.inv.y, f.inv.z, f.widen.x, f.widen.y,
                                       f.widen.z, r.tmin,  hit.t,   hit.id,    r.dir.x, r.dir.y, r.dir.z,   r.tmax};
-  store_records(fields, s.rays + p);
+  if (n == kWidth<Lane>) {
+    store_records(fields, s.rays + p);
+  } else {
+    alignas(64) Record part[kWidth<Lane>];
+    store_records(fields, part);
+    std::copy(&part[0][0], &part[0][0] + n * kRecordFloats, &s.rays[p][0]);
+  }
   alignas(64) int32_t rows[kWidth<Lane>];
   for (std::size_t k = 0; k < kWidth<Lane>; ++k) rows[k] = int32_t(p + k);
   count += compress_indices<Lane>(mask_bits(live), rows, s.walking + count);
