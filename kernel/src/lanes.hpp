@@ -86,17 +86,6 @@ inline Lane load_partial(const float* p, std::size_t n, float fill) {
   }
 }
 
-/// Lane k takes base[index[k]], for kWidth<Lane> indices in memory.
-template <class Lane>
-inline Lane gather(const float* base, const int32_t* index) {
-  if constexpr (kWidth<Lane> == 16) {
-    return _mm512_i32gather_ps(_mm512_loadu_si512(index), base, 4);
-  } else {
-    static_assert(kWidth<Lane> == 8, "a width without a gather");
-    return _mm256_i32gather_ps(base, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(index)), 4);
-  }
-}
-
 /// For each 8-bit mask, the positions of its set bits in order (then zeros):
 /// the permutation that compresses 8 lanes on AVX2, which has no compress.
 struct CompressTable {
