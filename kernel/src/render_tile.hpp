@@ -211,7 +211,7 @@ inline TilePath tile_path(const detail::SceneView& scene, const detail::CameraFr
   const TilePlanes planes = tile_planes<Method>(cam, tile);
   if (!planes.valid) return TilePath::Scene;
   if (scene.bvh != nullptr) {
-    if (!bvh_tile_scene<Method, Lane>(*scene.bvh, cam.origin, planes, tile_scene)) return TilePath::Scene;
+    if (!bvh_tile_scene<Method, Lane>(*scene.bvh, cam.origin, planes, kTileSceneMax, tile_scene)) return TilePath::Scene;
     listed_count = uint32_t(tile_scene.count);
     return listed_count == 0 ? TilePath::Background : TilePath::TileScene;
   }

@@ -25,6 +25,11 @@ namespace raypack::RAYPACK_ISA {
 /// per-sphere constants, few enough that the pyramid stays narrow.
 inline constexpr std::size_t kStreamGroupRays = 64;
 
+/// Longest list a group takes; beyond it the group joins the walk. Longer
+/// than a render tile's (kTileSceneMax): brute force over a list costs a
+/// group's packets less than a walk of the tree at every length up to it.
+inline constexpr std::size_t kStreamGroupSpheres = 384;
+
 /// Consecutive rays [begin, end) of a group.
 struct RayRun {
   std::size_t begin, end;

@@ -183,6 +183,7 @@ __attribute__((noinline)) void stream_nearest_groups(const detail::SceneView& sc
                                                      std::size_t end, const RayStream& rays, const HitStream& hits) {
   constexpr std::size_t W = kWidth<Lane>;
   static_assert(kPatchCols % W == 0, "groups of whole packets");
+  static_assert(kStreamGroupSpheres <= TileScene::kMax, "a tile scene holds a group's longest list");
   const float origin[3] = {rays.org_x[begin], rays.org_y[begin], rays.org_z[begin]};
   const detail::Bvh& bvh = *scene.bvh;
   WalkScratch* s = nullptr;
@@ -204,7 +205,7 @@ __attribute__((noinline)) void stream_nearest_groups(const detail::SceneView& sc
     bool listed = false;
     if (skip == 0) {
       const TilePlanes planes = group_planes<Method, Lane>(rays, group);
-      listed = planes.valid && bvh_tile_scene<Method, Lane>(bvh, origin, planes, tile);
+      listed = planes.valid && bvh_tile_scene<Method, Lane>(bvh, origin, planes, kStreamGroupSpheres, tile);
       misses = listed ? 0 : misses + 1;
       if (s != nullptr && !listed) skip = (std::size_t(1) << std::min<std::size_t>(misses, kMaxBackoff)) - 1;
     } else {

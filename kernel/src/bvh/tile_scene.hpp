@@ -22,9 +22,13 @@
 
 namespace raypack::RAYPACK_ISA {
 
+/// Longest list a render tile takes (256 rays); beyond it the packets walk
+/// the tree one by one, which costs less than brute force over more.
+inline constexpr std::size_t kTileSceneMax = 192;
+
 struct TileScene {
-  /// Longest list a tile takes; beyond it the packets walk the tree.
-  static constexpr std::size_t kMax = 192;
+  /// Longest list any caller takes (bvh_tile_scene's `limit`).
+  static constexpr std::size_t kMax = 384;
   static constexpr std::size_t kRows = kMax + detail::kSpherePadding;
   alignas(64) float cx[kRows], cy[kRows], cz[kRows], radius[kRows], radius2[kRows];
   alignas(64) float fx[kRows], fy[kRows], fz[kRows], f2[kRows], disc_bound[kRows];
@@ -34,14 +38,17 @@ struct TileScene {
   detail::SceneView view;  ///< the rows as a brute-force scene (intersection fields only)
   detail::SharedOriginSpheres shared;
 };
+static_assert(kTileSceneMax <= TileScene::kMax, "a tile scene holds a render tile's longest list");
 
 /// Fills `out` with the spheres of `bvh` the tile's rays (pyramid `p` from
-/// the camera origin) can reach; false when there are more than kMax. The
-/// slack of tile_planes is taken relative to each box's L1 reach from the
-/// origin, which bounds |c - o|_1 + r for every sphere inside, and to each
-/// sphere's own |c - o|_1 + r (as tile_spheres does).
+/// the camera origin) can reach; false when there are more than `limit`
+/// (at most TileScene::kMax). The slack of tile_planes is taken relative to
+/// each box's L1 reach from the origin, which bounds |c - o|_1 + r for every
+/// sphere inside, and to each sphere's own |c - o|_1 + r (as tile_spheres
+/// does).
 template <class Method, class Lane>
-inline bool bvh_tile_scene(const detail::Bvh& bvh, const float (&o)[3], const TilePlanes& p, TileScene& out) {
+inline bool bvh_tile_scene(const detail::Bvh& bvh, const float (&o)[3], const TilePlanes& p, std::size_t limit,
+                           TileScene& out) {
   using C = ChildLane<Lane>;
   constexpr uint32_t CW = uint32_t(kWidth<C>);
   // Rows picking, per plane and axis, the box corner farthest along the normal.
@@ -74,7 +81,7 @@ inline bool bvh_tile_scene(const detail::Bvh& bvh, const float (&o)[3], const Ti
         uint32_t bits = mask_bits(keep);
         if (n - c < CW) bits &= (1u << (n - c)) - 1u;
         for (; bits != 0; bits &= bits - 1) {
-          if (count == TileScene::kMax) return false;
+          if (count == limit) return false;
           pos[count++] = at + uint32_t(__builtin_ctz(bits));
         }
       }
@@ -115,7 +122,7 @@ inline bool bvh_tile_scene(const detail::Bvh& bvh, const float (&o)[3], const Ti
     bool keep = true;
     for (int j = 0; j < 4; ++j) keep = keep && (p.nx[j] * fx + p.ny[j] * fy + p.nz[j] * fz) <= within;
     if (!keep) continue;
-    if (count == TileScene::kMax) return false;
+    if (count == limit) return false;
     pos[count++] = uint32_t(at);
   }
   // Scene index order (the brute-force tie rule), then the rows.
