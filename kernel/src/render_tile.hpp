@@ -58,6 +58,13 @@ template <class Method>
 struct TileOcclusion {
   const detail::SceneView& scene;
   const TileCasters* casters;  // null: every sphere
+  /// False when light l's casters are none but `skip` (which the test
+  /// passes over): most tiles outside the other spheres' shadows.
+  bool may_block(std::size_t l, int32_t skip) const {
+    if (casters == nullptr) return true;
+    const uint32_t count = casters->count(l);
+    return count > 1 || (count == 1 && int32_t(casters->list(l)[0]) != skip);
+  }
   template <class Lane>
   MaskOf<Lane> operator()(std::size_t l, const RayPacket<Lane>& shadow, int32_t skip) const {
     if (casters != nullptr) return listed_occluded<Method>(scene, shadow, casters->list(l), casters->count(l), skip);

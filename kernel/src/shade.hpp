@@ -77,6 +77,8 @@ inline MaskOf<Lane> lit_lanes(const detail::SceneView& s, const Surface<Lane>& s
 template <class Method>
 struct SceneOcclusion {
   const detail::SceneView& scene;
+  /// Whether some sphere but `skip` may block light l's occlusion rays.
+  bool may_block(std::size_t, int32_t) const { return true; }
   template <class Lane>
   MaskOf<Lane> operator()(std::size_t l, const RayPacket<Lane>& shadow, int32_t skip) const {
     const float dir[3] = {scene.light_x[l], scene.light_y[l], scene.light_z[l]};
@@ -88,7 +90,9 @@ struct SceneOcclusion {
 /// cast (in `shadow_rays`). `occluded(l, shadow, skip)` gives the lanes of the
 /// occlusion rays `shadow` towards light l that a sphere other than `skip`
 /// (the packet's one sphere, or -1) blocks; the caller picks how it searches
-/// (render_tile.hpp: a tile's casters, or the scene's structure).
+/// (render_tile.hpp: a tile's casters, or the scene's structure). Where
+/// `occluded.may_block(l, skip)` says no sphere can, the rays count as cast
+/// and none is traced.
 template <class Method, class Lane, class Occluded>
 inline Vec3<Lane> shade_surface(const detail::SceneView& s, const detail::RenderSettings& settings,
                                 const RayPacket<Lane>& ray, const Surface<Lane>& surface, const HitPacket<Lane>& hit,
@@ -115,11 +119,14 @@ inline Vec3<Lane> shade_surface(const detail::SceneView& s, const detail::Render
       MaskOf<Lane> lit = lit_lanes(s, surface, l, cos_theta);
       if (!any(lit)) continue;
       if (settings.shadows) {
-        const Vec3<Lane> to_light = {Lane(s.light_x[l]), Lane(s.light_y[l]), Lane(s.light_z[l])};
-        const Lane inf(std::numeric_limits<float>::infinity());
-        const RayPacket<Lane> shadow = {surface.origin, to_light, select(lit, Lane(0.f), inf), select(lit, inf, -inf)};
         shadow_rays = shadow_rays + select(lit, Lane(1.f), Lane(0.f));
-        lit = lit && lanes_not(occluded(l, shadow, uniform_id));
+        if (occluded.may_block(l, uniform_id)) {
+          const Vec3<Lane> to_light = {Lane(s.light_x[l]), Lane(s.light_y[l]), Lane(s.light_z[l])};
+          const Lane inf(std::numeric_limits<float>::infinity());
+          const RayPacket<Lane> shadow = {surface.origin, to_light, select(lit, Lane(0.f), inf),
+                                          select(lit, inf, -inf)};
+          lit = lit && lanes_not(occluded(l, shadow, uniform_id));
+        }
       }
       const Lane cos_lit = select(lit, cos_theta, Lane(0.f));
       irradiance = irradiance + Vec3<Lane>{Lane(s.radiance_r[l]), Lane(s.radiance_g[l]), Lane(s.radiance_b[l])} * cos_lit;
