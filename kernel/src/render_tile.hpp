@@ -151,16 +151,20 @@ __attribute__((noinline)) void render_tile_casting(const detail::SceneView& scen
     keep_cut(cam, tile, reduce_add(cut_sum), rgb);
     return;
   }
+  // The occlusion origins are made in shading, for the packets whose rays
+  // some caster may block; the casters come from the surface points.
   for (std::size_t p = 0; p < packets; ++p) {
-    surfaces[p] = surface_of<Method>(scene, settings, rays[p], hits[p]);
+    surfaces[p] = surface_of<Method>(scene, settings, rays[p], hits[p], false);
     if (!any(surfaces[p].hit_mask)) continue;
     if constexpr (!runs(kLast, RenderStage::ShadowCasters)) {
-      cut_sum = cut_sum + (surfaces[p].n.x + surfaces[p].origin.x) + (surfaces[p].origin.y + surfaces[p].origin.z);
+      cut_sum = cut_sum + (surfaces[p].n.x + surfaces[p].n.y) + surfaces[p].n.z;
       continue;
     }
+    const SphereLanes<Lane>& sphere = surfaces[p].hits.sphere;
+    const Vec3<Lane> point = surface_point(sphere, surfaces[p].n);
     for (std::size_t l = 0; l < scene.light_count; ++l) {
       Lane cos_theta;
-      boxes[l].grow(surfaces[p].origin, lit_lanes(scene, surfaces[p], l, cos_theta));
+      boxes[l].grow(point, sphere.radius, lit_lanes(scene, surfaces[p], l, cos_theta));
     }
   }
   if constexpr (!runs(kLast, RenderStage::ShadowCasters)) {

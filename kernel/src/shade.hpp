@@ -22,13 +22,20 @@ template <class Lane>
 RAYPACK_HOT_INLINE Vec3<Lane> occlusion_origin(const SphereLanes<Lane>& s, const Vec3<Lane>& n) {
   using xsimd::abs;
   const Vec3<Lane> on_sphere = n * s.radius;
-  const Vec3<Lane> p = s.center + on_sphere;
+  const Vec3<Lane> p = s.center + on_sphere;  // surface_point's
   const Lane g5(detail::rounding_gamma(5)), g3(detail::rounding_gamma(3));
   const Vec3<Lane> err = {g5 * abs(on_sphere.x) + g3 * (abs(s.center.x) + abs(on_sphere.x)),
                           g5 * abs(on_sphere.y) + g3 * (abs(s.center.y) + abs(on_sphere.y)),
                           g5 * abs(on_sphere.z) + g3 * (abs(s.center.z) + abs(on_sphere.z))};
   const Lane offset = abs(n.x) * err.x + abs(n.y) * err.y + abs(n.z) * err.z;
   return p + n * offset;
+}
+
+/// The hit point reprojected onto the sphere, C + r·N: occlusion_origin's
+/// point before its offset, the same floats.
+template <class Lane>
+RAYPACK_HOT_INLINE Vec3<Lane> surface_point(const SphereLanes<Lane>& s, const Vec3<Lane>& n) {
+  return s.center + n * s.radius;
 }
 
 /// min(v, FLT_MAX) for v >= 0, so +inf becomes the largest float.
@@ -40,24 +47,31 @@ inline Lane clamp_to_float_max(const Lane& v) {
 
 /// What shading needs of a packet's hits before its lights: the hit lanes,
 /// their spheres and normals and, with shadows, the occlusion rays' origins
-/// (the rest is unset when no lane hit).
+/// (the rest is unset when no lane hit). `has_origin` false: the origins
+/// are left for shading to make if it traces an occlusion ray.
 template <class Lane>
 struct Surface {
   MaskOf<Lane> hit_mask;
   HitSpheres<Lane> hits;
   Vec3<Lane> n, origin;
+  bool has_origin = false;
 };
 
+/// A packet's Surface; with `origins` false, the occlusion rays' origins
+/// are not made (a tile that knows which of its packets trace them).
 template <class Method, class Lane>
 inline Surface<Lane> surface_of(const detail::SceneView& s, const detail::RenderSettings& settings,
-                                const RayPacket<Lane>& ray, const HitPacket<Lane>& hit) {
+                                const RayPacket<Lane>& ray, const HitPacket<Lane>& hit, bool origins = true) {
   Surface<Lane> out;
   out.hit_mask = is_hit(hit);
   if (!any(out.hit_mask)) return out;
   // Surface data of the sphere each lane hit (broadcast when there is one).
   out.hits = hit_spheres(s, hit, out.hit_mask);
   out.n = Method::normal(ray, out.hits.sphere, hit.t);
-  if (settings.shading == Shading::Lambert && settings.shadows) out.origin = occlusion_origin(out.hits.sphere, out.n);
+  if (origins && settings.shading == Shading::Lambert && settings.shadows) {
+    out.origin = occlusion_origin(out.hits.sphere, out.n);
+    out.has_origin = true;
+  }
   return out;
 }
 
@@ -114,6 +128,8 @@ inline Vec3<Lane> shade_surface(const detail::SceneView& s, const detail::Render
         uniform_id >= 0 ? Vec3<Lane>{Lane(s.albedo_r[uniform_id]), Lane(s.albedo_g[uniform_id]), Lane(s.albedo_b[uniform_id])}
                         : Vec3<Lane>{gather(s.albedo_r, id), gather(s.albedo_g, id), gather(s.albedo_b, id)};
     Vec3<Lane> irradiance = {Lane(0.f), Lane(0.f), Lane(0.f)};
+    Vec3<Lane> origin = surface.origin;  // made below when the surface has none
+    bool has_origin = surface.has_origin;
     for (std::size_t l = 0; l < s.light_count; ++l) {
       Lane cos_theta;
       MaskOf<Lane> lit = lit_lanes(s, surface, l, cos_theta);
@@ -123,8 +139,8 @@ inline Vec3<Lane> shade_surface(const detail::SceneView& s, const detail::Render
         if (occluded.may_block(l, uniform_id)) {
           const Vec3<Lane> to_light = {Lane(s.light_x[l]), Lane(s.light_y[l]), Lane(s.light_z[l])};
           const Lane inf(std::numeric_limits<float>::infinity());
-          const RayPacket<Lane> shadow = {surface.origin, to_light, select(lit, Lane(0.f), inf),
-                                          select(lit, inf, -inf)};
+          if (!has_origin) origin = occlusion_origin(surface.hits.sphere, n), has_origin = true;
+          const RayPacket<Lane> shadow = {origin, to_light, select(lit, Lane(0.f), inf), select(lit, inf, -inf)};
           lit = lit && lanes_not(occluded(l, shadow, uniform_id));
         }
       }

@@ -31,18 +31,23 @@ struct TileCasters {
 };
 
 /// The bounds of a tile's occlusion-ray origins towards one light, grown a
-/// packet at a time over its lit lanes and reduced once. A NaN origin is not
-/// bounded (min and max would drop it, and later the bounds before it): it
-/// marks the box, and the tile then tests every sphere.
+/// packet at a time over its lit lanes and reduced once. It is grown from
+/// the points the origins offset (surface_point, shade.hpp) and the radii
+/// of their spheres, and widened once by a bound of the offset
+/// (origin_offset_bound), so a tile need not make the origins of packets
+/// whose occlusion rays no sphere can block. A NaN point is not bounded
+/// (min and max would drop it, and later the bounds before it): it marks
+/// the box, and the tile then tests every sphere.
 template <class Lane>
 struct OriginBox {
   Vec3<Lane> lo, hi;
+  Lane radius = Lane(0.f);  ///< the largest radius grown
   MaskOf<Lane> nan = no_lanes<Lane>();
   OriginBox() {
     const Lane inf(std::numeric_limits<float>::infinity());
     lo = {inf, inf, inf}, hi = {-inf, -inf, -inf};
   }
-  void grow(const Vec3<Lane>& o, const MaskOf<Lane>& lanes) {
+  void grow(const Vec3<Lane>& o, const Lane& r, const MaskOf<Lane>& lanes) {
     using xsimd::max;
     using xsimd::min;
     const MaskOf<Lane> number = (o.x == o.x) && (o.y == o.y) && (o.z == o.z);
@@ -51,8 +56,18 @@ struct OriginBox {
     const Lane inf(std::numeric_limits<float>::infinity());
     lo = {min(lo.x, select(in, o.x, inf)), min(lo.y, select(in, o.y, inf)), min(lo.z, select(in, o.z, inf))};
     hi = {max(hi.x, select(in, o.x, -inf)), max(hi.y, select(in, o.y, -inf)), max(hi.z, select(in, o.z, -inf))};
+    radius = max(radius, select(lanes, r, Lane(0.f)));
   }
 };
+
+/// How far an occlusion origin (occlusion_origin, shade.hpp) lies from its
+/// surface point C + r·N along any axis, at most, for radii up to `r` and
+/// points within `p` of 0 on every axis: the offset is |N|_1 times a
+/// per-axis error of gamma(5)·r|N_k| + gamma(3)·(|C_k| + r|N_k|), with
+/// |C_k| <= p + r, under 1.2e-6·r + 3.2e-7·p with every rounding of the
+/// float steps; adding it to the point rounds by 2^-24·p more. 2^-18 of
+/// r + p (3.8e-6) covers that three times over.
+inline float origin_offset_bound(float r, float p) { return 0x1p-18f * (r + p); }
 
 /// beam_spheres for one sphere in plain float, for the scalar path (whose
 /// beam_spheres keeps every sphere: a one-ray beam costs as much as the
@@ -92,14 +107,20 @@ inline bool tile_casters(const detail::SceneView& s, const OriginBox<Lane>* boxe
     out.begin[l] = n;
     const OriginBox<Lane>& box = boxes[l];
     if (any(box.nan)) return false;
-    const float olo[3] = {reduce_min(box.lo.x), reduce_min(box.lo.y), reduce_min(box.lo.z)};
-    const float ohi[3] = {reduce_max(box.hi.x), reduce_max(box.hi.y), reduce_max(box.hi.z)};
+    float olo[3] = {reduce_min(box.lo.x), reduce_min(box.lo.y), reduce_min(box.lo.z)};
+    float ohi[3] = {reduce_max(box.hi.x), reduce_max(box.hi.y), reduce_max(box.hi.z)};
     if (!(olo[0] <= ohi[0])) continue;  // no lit lane: no occlusion ray towards this light
     // Far from the origin the products could overflow; such tiles test every sphere.
     for (int k = 0; k < 3; ++k)
       if (!(std::fabs(olo[k]) < 1e18f && std::fabs(ohi[k]) < 1e18f && std::fabs(s.box_lo[k]) < 1e18f &&
             std::fabs(s.box_hi[k]) < 1e18f))
         return false;
+    // The points' box, widened to hold the origins offset from them.
+    const float reach = std::max({std::fabs(olo[0]), std::fabs(olo[1]), std::fabs(olo[2]), std::fabs(ohi[0]),
+                                  std::fabs(ohi[1]), std::fabs(ohi[2])});
+    const float widen = origin_offset_bound(reduce_max(box.radius), reach);
+    if (!(widen < 1e18f)) return false;
+    for (int k = 0; k < 3; ++k) olo[k] -= widen, ohi[k] += widen;
     const float dir[3] = {s.light_x[l], s.light_y[l], s.light_z[l]};
     const Beam beam = parallel_beam_of_box<Method>(olo, ohi, dir, 0.f);
     if constexpr (kWidth<Lane> == 1) {
