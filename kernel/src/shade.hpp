@@ -108,7 +108,7 @@ struct SceneOcclusion {
 /// `occluded.may_block(l, skip)` says no sphere can, the rays count as cast
 /// and none is traced.
 template <class Method, class Lane, class Occluded>
-inline Vec3<Lane> shade_surface(const detail::SceneView& s, const detail::RenderSettings& settings,
+RAYPACK_HOT_INLINE Vec3<Lane> shade_surface(const detail::SceneView& s, const detail::RenderSettings& settings,
                                 const RayPacket<Lane>& ray, const Surface<Lane>& surface, const HitPacket<Lane>& hit,
                                 const Occluded& occluded, Lane& shadow_rays) {
   const Vec3<Lane> background = {Lane(s.background[0]), Lane(s.background[1]), Lane(s.background[2])};
