@@ -178,26 +178,26 @@ __attribute__((noinline)) void render_tile_casting(const detail::SceneView& scen
     return;
   }
   const TileOcclusion<Method> occluded{scene, culled ? &casters : nullptr};
-  double shadow_count = 0.0;
+  // The tile's occlusion rays, counted per lane and summed once: at most
+  // a ray a packet and light in each lane, so the float count is exact.
+  static_assert(kPackets * TileCasters::kMaxLights < (1u << 24), "an exact count in float lanes");
+  Lane tile_shadow_rays(0.f);
   std::size_t p = 0;
   for (uint32_t y = tile.y0; y < tile.y1; y += Block::kRows) {
     for (uint32_t x = tile.x0; x < tile.x1; x += Block::kCols, ++p) {
       const RayPacket<Lane>& ray = rays[p];
-      Lane packet_shadow_rays(0.f);
       if constexpr (!runs(kLast, RenderStage::Store)) {
         cut_sum = cut_sum + cut_shade<Method, kLast>(scene, settings, ray, surfaces[p], hits[p], occluded,
-                                                     packet_shadow_rays);
-        shadow_count += reduce_add(packet_shadow_rays);
+                                                     tile_shadow_rays);
         continue;
       }
       const Vec3<Lane> color =
-          shade_surface<Method>(scene, settings, ray, surfaces[p], hits[p], occluded, packet_shadow_rays);
-      shadow_count += reduce_add(packet_shadow_rays);
+          shade_surface<Method>(scene, settings, ray, surfaces[p], hits[p], occluded, tile_shadow_rays);
       store_block(color, cam, tile, x, y, rgb);
     }
   }
   if constexpr (!runs(kLast, RenderStage::Store)) keep_cut(cam, tile, reduce_add(cut_sum), rgb);
-  *shadow_rays += uint64_t(shadow_count);
+  *shadow_rays += uint64_t(reduce_add(tile_shadow_rays));
 }
 
 /// How a tile is traced; tile_path chooses, once a tile.
