@@ -151,20 +151,28 @@ __attribute__((noinline)) void render_tile_casting(const detail::SceneView& scen
     keep_cut(cam, tile, reduce_add(cut_sum), rgb);
     return;
   }
-  // The occlusion origins are made in shading, for the packets whose rays
-  // some caster may block; the casters come from the surface points.
+  // SIMD packets make their occlusion origins in shading, only where some
+  // caster may block their rays, and bound the casters by the surface
+  // points; one ray at a time, the origins cost less made here, where the
+  // casters are bounded by the origins themselves.
+  constexpr bool kLazyOrigins = kWidth<Lane> > 1;
   for (std::size_t p = 0; p < packets; ++p) {
-    surfaces[p] = surface_of<Method>(scene, settings, rays[p], hits[p], false);
+    surfaces[p] = surface_of<Method>(scene, settings, rays[p], hits[p], !kLazyOrigins);
     if (!any(surfaces[p].hit_mask)) continue;
     if constexpr (!runs(kLast, RenderStage::ShadowCasters)) {
       cut_sum = cut_sum + (surfaces[p].n.x + surfaces[p].n.y) + surfaces[p].n.z;
       continue;
     }
     const SphereLanes<Lane>& sphere = surfaces[p].hits.sphere;
-    const Vec3<Lane> point = surface_point(sphere, surfaces[p].n);
+    const Vec3<Lane> point = kLazyOrigins ? surface_point(sphere, surfaces[p].n) : surfaces[p].origin;
     for (std::size_t l = 0; l < scene.light_count; ++l) {
       Lane cos_theta;
-      boxes[l].grow(point, sphere.radius, lit_lanes(scene, surfaces[p], l, cos_theta));
+      const MaskOf<Lane> lit = lit_lanes(scene, surfaces[p], l, cos_theta);
+      if constexpr (kLazyOrigins) {
+        boxes[l].grow(point, sphere.radius, lit);
+      } else {
+        boxes[l].grow(point, lit);
+      }
     }
   }
   if constexpr (!runs(kLast, RenderStage::ShadowCasters)) {

@@ -31,13 +31,13 @@ struct TileCasters {
 };
 
 /// The bounds of a tile's occlusion-ray origins towards one light, grown a
-/// packet at a time over its lit lanes and reduced once. It is grown from
-/// the points the origins offset (surface_point, shade.hpp) and the radii
-/// of their spheres, and widened once by a bound of the offset
-/// (origin_offset_bound), so a tile need not make the origins of packets
-/// whose occlusion rays no sphere can block. A NaN point is not bounded
-/// (min and max would drop it, and later the bounds before it): it marks
-/// the box, and the tile then tests every sphere.
+/// packet at a time over its lit lanes and reduced once: from the origins
+/// themselves, or from the points they offset (surface_point, shade.hpp)
+/// with the radii of their spheres, widened once by a bound of the offset
+/// (origin_offset_bound), so that a tile need not make the origins of
+/// packets whose occlusion rays no sphere can block. A NaN point is not
+/// bounded (min and max would drop it, and later the bounds before it): it
+/// marks the box, and the tile then tests every sphere.
 template <class Lane>
 struct OriginBox {
   Vec3<Lane> lo, hi;
@@ -47,7 +47,13 @@ struct OriginBox {
     const Lane inf(std::numeric_limits<float>::infinity());
     lo = {inf, inf, inf}, hi = {-inf, -inf, -inf};
   }
+  /// Surface points `o` on spheres of radii `r`.
   void grow(const Vec3<Lane>& o, const Lane& r, const MaskOf<Lane>& lanes) {
+    grow(o, lanes);
+    radius = xsimd::max(radius, select(lanes, r, Lane(0.f)));
+  }
+  /// Origins `o` (or points on spheres of radius 0).
+  void grow(const Vec3<Lane>& o, const MaskOf<Lane>& lanes) {
     using xsimd::max;
     using xsimd::min;
     const MaskOf<Lane> number = (o.x == o.x) && (o.y == o.y) && (o.z == o.z);
@@ -56,7 +62,6 @@ struct OriginBox {
     const Lane inf(std::numeric_limits<float>::infinity());
     lo = {min(lo.x, select(in, o.x, inf)), min(lo.y, select(in, o.y, inf)), min(lo.z, select(in, o.z, inf))};
     hi = {max(hi.x, select(in, o.x, -inf)), max(hi.y, select(in, o.y, -inf)), max(hi.z, select(in, o.z, -inf))};
-    radius = max(radius, select(lanes, r, Lane(0.f)));
   }
 };
 
