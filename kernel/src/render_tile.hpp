@@ -186,9 +186,10 @@ __attribute__((noinline)) void render_tile_casting(const detail::SceneView& scen
     return;
   }
   const TileOcclusion<Method> occluded{scene, culled ? &casters : nullptr};
-  // The tile's occlusion rays, counted per lane and summed once: at most
-  // a ray a packet and light in each lane, so the float count is exact.
-  static_assert(kPackets * TileCasters::kMaxLights < (1u << 24), "an exact count in float lanes");
+  // The tile's occlusion rays, counted per lane and summed once: at most a
+  // ray a pixel and light in all, so every partial sum is an exact float.
+  static_assert(detail::kTileSize * detail::kTileSize * TileCasters::kMaxLights < (1u << 24),
+                "an exact count in float lanes");
   Lane tile_shadow_rays(0.f);
   std::size_t p = 0;
   for (uint32_t y = tile.y0; y < tile.y1; y += Block::kRows) {
@@ -230,7 +231,7 @@ inline TilePath tile_path(const detail::SceneView& scene, const detail::CameraFr
   const TilePlanes planes = tile_planes<Method>(cam, tile);
   if (!planes.valid) return TilePath::Scene;
   if (scene.bvh != nullptr) {
-    if (!bvh_tile_scene<Method, Lane>(*scene.bvh, cam.origin, planes, kTileSceneMax, tile_scene)) return TilePath::Scene;
+    if (!bvh_tile_scene<Method, Lane>(*scene.bvh, cam.origin, planes, tile_scene)) return TilePath::Scene;
     listed_count = uint32_t(tile_scene.count);
     return listed_count == 0 ? TilePath::Background : TilePath::TileScene;
   }

@@ -128,8 +128,6 @@ RAYPACK_HOT_INLINE Vec3<Lane> shade_surface(const detail::SceneView& s, const de
         uniform_id >= 0 ? Vec3<Lane>{Lane(s.albedo_r[uniform_id]), Lane(s.albedo_g[uniform_id]), Lane(s.albedo_b[uniform_id])}
                         : Vec3<Lane>{gather(s.albedo_r, id), gather(s.albedo_g, id), gather(s.albedo_b, id)};
     Vec3<Lane> irradiance = {Lane(0.f), Lane(0.f), Lane(0.f)};
-    Vec3<Lane> origin = surface.origin;  // made below when the surface has none
-    bool has_origin = surface.has_origin;
     for (std::size_t l = 0; l < s.light_count; ++l) {
       Lane cos_theta;
       MaskOf<Lane> lit = lit_lanes(s, surface, l, cos_theta);
@@ -139,7 +137,7 @@ RAYPACK_HOT_INLINE Vec3<Lane> shade_surface(const detail::SceneView& s, const de
         if (occluded.may_block(l, uniform_id)) {
           const Vec3<Lane> to_light = {Lane(s.light_x[l]), Lane(s.light_y[l]), Lane(s.light_z[l])};
           const Lane inf(std::numeric_limits<float>::infinity());
-          if (!has_origin) origin = occlusion_origin(surface.hits.sphere, n), has_origin = true;
+          const Vec3<Lane> origin = surface.has_origin ? surface.origin : occlusion_origin(surface.hits.sphere, n);
           const RayPacket<Lane> shadow = {origin, to_light, select(lit, Lane(0.f), inf), select(lit, inf, -inf)};
           lit = lit && lanes_not(occluded(l, shadow, uniform_id));
         }

@@ -17,6 +17,7 @@
 #include "bvh/reduce.hpp"
 #include "lanes.hpp"
 #include "raypack/raypack.hpp"
+#include "bvh/tile_scene.hpp"
 #include "tile_cull.hpp"
 
 namespace raypack::RAYPACK_ISA {
@@ -29,6 +30,8 @@ inline constexpr std::size_t kStreamGroupRays = 64;
 /// than a render tile's (kTileSceneMax): brute force over a list costs a
 /// group's packets less than a walk of the tree at every length up to it.
 inline constexpr std::size_t kStreamGroupSpheres = 384;
+/// A group's spheres as a small brute-force scene (bvh/tile_scene.hpp).
+using GroupScene = TileSceneOf<kStreamGroupSpheres>;
 
 /// Consecutive rays [begin, end) of a group.
 struct RayRun {

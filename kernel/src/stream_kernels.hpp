@@ -83,7 +83,7 @@ inline void nearest_packets_with(const detail::SceneView& scene, std::size_t beg
 /// null or the spheres seen from the origin every ray of the stream starts
 /// at (brute force then skips spheres as for camera rays).
 template <class Method, class Lane>
-inline void stream_nearest_packets(const detail::SceneView& scene, const TileScene* tile,
+inline void stream_nearest_packets(const detail::SceneView& scene, const GroupScene* tile,
                                    const detail::SharedOriginSpheres* shared, std::size_t begin, std::size_t end,
                                    const RayStream& rays, const HitStream& hits) {
   nearest_packets_with<Method, Lane>(
@@ -183,7 +183,6 @@ __attribute__((noinline)) void stream_nearest_groups(const detail::SceneView& sc
                                                      std::size_t end, const RayStream& rays, const HitStream& hits) {
   constexpr std::size_t W = kWidth<Lane>;
   static_assert(kPatchCols % W == 0, "groups of whole packets");
-  static_assert(kStreamGroupSpheres <= TileScene::kMax, "a tile scene holds a group's longest list");
   const float origin[3] = {rays.org_x[begin], rays.org_y[begin], rays.org_z[begin]};
   const detail::Bvh& bvh = *scene.bvh;
   WalkScratch* s = nullptr;
@@ -191,7 +190,7 @@ __attribute__((noinline)) void stream_nearest_groups(const detail::SceneView& sc
     if (takes_walk(scene, begin, end)) s = walk_scratch();
   }
   const RayRows rows = find_rows<Lane>(rays, begin, end);
-  TileScene tile;
+  GroupScene tile;
   std::size_t walking = 0, group_index = 0;
   // Which groups joined the walk: there is at most one group per 32 rays
   // (a band of rows kPatchCols + 1 rays long), and two partial ones.
@@ -205,7 +204,7 @@ __attribute__((noinline)) void stream_nearest_groups(const detail::SceneView& sc
     bool listed = false;
     if (skip == 0) {
       const TilePlanes planes = group_planes<Method, Lane>(rays, group);
-      listed = planes.valid && bvh_tile_scene<Method, Lane>(bvh, origin, planes, kStreamGroupSpheres, tile);
+      listed = planes.valid && bvh_tile_scene<Method, Lane>(bvh, origin, planes, tile);
       misses = listed ? 0 : misses + 1;
       if (s != nullptr && !listed) skip = (std::size_t(1) << std::min<std::size_t>(misses, kMaxBackoff)) - 1;
     } else {

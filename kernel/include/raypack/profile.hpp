@@ -16,10 +16,10 @@ enum class RenderStage : int {
   TileCulling = 0,  ///< a tile's pyramid and its list of spheres (BVH: its tile scene)
   CameraRays,       ///< primary packets from the camera
   NearestHit,       ///< nearest hit of each primary packet
-  Surface,          ///< hit spheres, normals and occlusion-ray origins
+  Surface,          ///< hit spheres, normals and (but in SIMD brute-force tiles) occlusion-ray origins
   ShadowCasters,    ///< a brute-force tile's per-light caster lists (none elsewhere)
   Shading,          ///< Lambert or facing ratio, without occlusion rays
-  OcclusionRays,    ///< the occlusion rays towards each light
+  OcclusionRays,    ///< the occlusion rays towards each light (SIMD brute-force tiles: with their origins)
   Store,            ///< packets into the framebuffer (and sky tiles' background)
 };
 inline constexpr int kRenderStageCount = 8;

@@ -26,9 +26,10 @@ namespace raypack::RAYPACK_ISA {
 /// the tree one by one, which costs less than brute force over more.
 inline constexpr std::size_t kTileSceneMax = 192;
 
-struct TileScene {
-  /// Longest list any caller takes (bvh_tile_scene's `limit`).
-  static constexpr std::size_t kMax = 384;
+/// A tile scene of at most kCapacity spheres (a render tile's: TileScene).
+template <std::size_t kCapacity>
+struct TileSceneOf {
+  static constexpr std::size_t kMax = kCapacity;
   static constexpr std::size_t kRows = kMax + detail::kSpherePadding;
   alignas(64) float cx[kRows], cy[kRows], cz[kRows], radius[kRows], radius2[kRows];
   alignas(64) float fx[kRows], fy[kRows], fz[kRows], f2[kRows], disc_bound[kRows];
@@ -38,17 +39,17 @@ struct TileScene {
   detail::SceneView view;  ///< the rows as a brute-force scene (intersection fields only)
   detail::SharedOriginSpheres shared;
 };
-static_assert(kTileSceneMax <= TileScene::kMax, "a tile scene holds a render tile's longest list");
+using TileScene = TileSceneOf<kTileSceneMax>;
 
 /// Fills `out` with the spheres of `bvh` the tile's rays (pyramid `p` from
-/// the camera origin) can reach; false when there are more than `limit`
-/// (at most TileScene::kMax). The slack of tile_planes is taken relative to
-/// each box's L1 reach from the origin, which bounds |c - o|_1 + r for every
-/// sphere inside, and to each sphere's own |c - o|_1 + r (as tile_spheres
-/// does).
-template <class Method, class Lane>
-inline bool bvh_tile_scene(const detail::Bvh& bvh, const float (&o)[3], const TilePlanes& p, std::size_t limit,
-                           TileScene& out) {
+/// the camera origin) can reach; false when there are more than it holds.
+/// The slack of tile_planes is taken relative to each box's L1 reach from
+/// the origin, which bounds |c - o|_1 + r for every sphere inside, and to
+/// each sphere's own |c - o|_1 + r (as tile_spheres does).
+template <class Method, class Lane, std::size_t kCapacity>
+inline bool bvh_tile_scene(const detail::Bvh& bvh, const float (&o)[3], const TilePlanes& p,
+                           TileSceneOf<kCapacity>& out) {
+  constexpr std::size_t limit = kCapacity;
   using C = ChildLane<Lane>;
   constexpr uint32_t CW = uint32_t(kWidth<C>);
   // Rows picking, per plane and axis, the box corner farthest along the normal.
@@ -57,7 +58,7 @@ inline bool bvh_tile_scene(const detail::Bvh& bvh, const float (&o)[3], const Ti
     const float n[3] = {p.nx[j], p.ny[j], p.nz[j]};
     for (int k = 0; k < 3; ++k) far_row[j][k] = uint32_t(2 * k) + (n[k] >= 0.f ? 1u : 0u);
   }
-  uint32_t pos[TileScene::kMax];
+  uint32_t pos[kCapacity];
   std::size_t count = 0;
   uint32_t stack[detail::kBvhMaxDepth * (detail::kBvhWidth - 1) + 1];
   std::size_t top = 0;
@@ -154,8 +155,8 @@ inline bool bvh_tile_scene(const detail::Bvh& bvh, const float (&o)[3], const Ti
 
 /// Nearest hit of a camera packet over a tile scene: brute force over its
 /// rows, then each hit lane's row becomes its scene index.
-template <class Method, class Lane>
-inline void tile_scene_nearest(const TileScene& ts, const RayPacket<Lane>& r, HitPacket<Lane>& hit) {
+template <class Method, class Lane, std::size_t kCapacity>
+inline void tile_scene_nearest(const TileSceneOf<kCapacity>& ts, const RayPacket<Lane>& r, HitPacket<Lane>& hit) {
   shared_origin_nearest<Method>(ts.view, ts.shared, r, hit);
   const MaskOf<Lane> hit_mask = is_hit(hit);
   if (any(hit_mask)) hit.id = select(hit_mask, gather(ts.id_bits, select(hit_mask, hit.id, Lane(id_bits(0)))), hit.id);
