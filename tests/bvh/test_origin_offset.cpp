@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "scene.hpp"
+#include "scenes/scene_desc.hpp"
 
 #define RAYPACK_ISA origin_offset_test
 #include "shade.hpp"
@@ -21,15 +22,10 @@ namespace {
 
 using namespace raypack::origin_offset_test;
 
-/// A float in [lo, hi) from a SplitMix64 step, log-uniform for lo > 0.
+/// Doubles in [0, 1), and log-uniform in [lo, hi), from the tools' SplitMix64.
 struct Draw {
-  uint64_t state;
-  double unit() {
-    uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return double((z ^ (z >> 31)) >> 11) * 0x1p-53;
-  }
+  tools::SplitMix64 rng;
+  double unit() { return double(rng.next() >> 11) * 0x1p-53; }
   double log_uniform(double lo, double hi) { return lo * std::pow(hi / lo, unit()); }
 };
 
@@ -39,7 +35,7 @@ struct Draw {
 // factor 64 of it somewhere, so the bound is no wider than it needs to be
 // by much more than the three times its comment claims.
 TEST(OriginOffset, OriginsLieWithinTheTilesBoundOfTheirPoints) {
-  Draw draw{12345};
+  Draw draw{{12345}};
   double worst = 0.0;
   for (int i = 0; i < 200000; ++i) {
     SphereLanes<float> s;
