@@ -109,8 +109,9 @@ struct SceneOcclusion {
 /// and none is traced.
 template <class Method, class Lane, class Occluded>
 RAYPACK_HOT_INLINE Vec3<Lane> shade_surface(const detail::SceneView& s, const detail::RenderSettings& settings,
-                                const RayPacket<Lane>& ray, const Surface<Lane>& surface, const HitPacket<Lane>& hit,
-                                const Occluded& occluded, Lane& shadow_rays) {
+                                            const RayPacket<Lane>& ray, const Surface<Lane>& surface,
+                                            const HitPacket<Lane>& hit, const Occluded& occluded,
+                                            Lane& shadow_rays) {
   const Vec3<Lane> background = {Lane(s.background[0]), Lane(s.background[1]), Lane(s.background[2])};
   const MaskOf<Lane> hit_mask = surface.hit_mask;
   if (!any(hit_mask)) return background;

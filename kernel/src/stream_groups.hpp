@@ -15,9 +15,9 @@
 #include "basis.hpp"
 #include "bvh/margin.hpp"
 #include "bvh/reduce.hpp"
+#include "bvh/tile_scene.hpp"
 #include "lanes.hpp"
 #include "raypack/raypack.hpp"
-#include "bvh/tile_scene.hpp"
 #include "tile_cull.hpp"
 
 namespace raypack::RAYPACK_ISA {
