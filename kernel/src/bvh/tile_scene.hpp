@@ -49,7 +49,6 @@ using TileScene = TileSceneOf<kTileSceneMax>;
 template <class Method, class Lane, std::size_t kCapacity>
 inline bool bvh_tile_scene(const detail::Bvh& bvh, const float (&o)[3], const TilePlanes& p,
                            TileSceneOf<kCapacity>& out) {
-  constexpr std::size_t limit = kCapacity;
   using C = ChildLane<Lane>;
   constexpr uint32_t CW = uint32_t(kWidth<C>);
   // Rows picking, per plane and axis, the box corner farthest along the normal.
@@ -82,7 +81,7 @@ inline bool bvh_tile_scene(const detail::Bvh& bvh, const float (&o)[3], const Ti
         uint32_t bits = mask_bits(keep);
         if (n - c < CW) bits &= (1u << (n - c)) - 1u;
         for (; bits != 0; bits &= bits - 1) {
-          if (count == limit) return false;
+          if (count == kCapacity) return false;
           pos[count++] = at + uint32_t(__builtin_ctz(bits));
         }
       }
@@ -123,7 +122,7 @@ inline bool bvh_tile_scene(const detail::Bvh& bvh, const float (&o)[3], const Ti
     bool keep = true;
     for (int j = 0; j < 4; ++j) keep = keep && (p.nx[j] * fx + p.ny[j] * fy + p.nz[j] * fz) <= within;
     if (!keep) continue;
-    if (count == limit) return false;
+    if (count == kCapacity) return false;
     pos[count++] = uint32_t(at);
   }
   // Scene index order (the brute-force tie rule), then the rows.

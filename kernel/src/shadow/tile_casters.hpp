@@ -124,7 +124,6 @@ inline bool tile_casters(const detail::SceneView& s, const OriginBox<Lane>* boxe
     const float reach = std::max({std::fabs(olo[0]), std::fabs(olo[1]), std::fabs(olo[2]), std::fabs(ohi[0]),
                                   std::fabs(ohi[1]), std::fabs(ohi[2])});
     const float widen = origin_offset_bound(reduce_max(box.radius), reach);
-    if (!(widen < 1e18f)) return false;
     for (int k = 0; k < 3; ++k) olo[k] -= widen, ohi[k] += widen;
     const float dir[3] = {s.light_x[l], s.light_y[l], s.light_z[l]};
     const Beam beam = parallel_beam_of_box<Method>(olo, ohi, dir, 0.f);
