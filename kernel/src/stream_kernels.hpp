@@ -151,7 +151,7 @@ inline void finish_walked(const detail::SceneView& scene, const WalkScratch& s, 
   nearest_packets_with<Method, Lane>(scene, from, to, rays, hits,
                                      [&](std::size_t i, const StreamPacket<Lane>&, const CallerPacket<Lane>&,
                                          const RayPacket<Lane>&, HitPacket<Lane>& hit) {
-                                       hit = walked_hit<Lane>(s, i - begin);
+                                       hit = walked_hit<Lane>(s, i - begin, std::min(kWidth<Lane>, to - i));
                                      });
 }
 

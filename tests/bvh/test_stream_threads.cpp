@@ -4,6 +4,7 @@
 // at counts that are multiples of no chunk or packet width, and the hits
 // the double reference is sure of are its nearest.
 #include <cmath>
+#include <string>
 
 #include "bvh_rays.hpp"
 
@@ -61,6 +62,27 @@ TEST_P(StreamThreads, EveryThreadCountMatchesOneThreadBruteForce) {
         EXPECT_EQ(differ, 0u) << method_name(m) << " threads " << threads << " count " << rays.size();
       }
     }
+  }
+}
+
+// A thread's walk scratch outlives its calls: after a stream over a big
+// scene has left hits of high sphere indices in its rows, a stream over a
+// small one whose last packet is partial must read back only its own rows
+// (the rows past them are misses, never the stale ids: under the sanitizer
+// build, tools/sanitize.sh, reading a stale id as a sphere is a heap
+// overflow). The answers are brute force's.
+TEST_P(StreamThreads, PartialPacketsReadNoStaleWalkRows) {
+  RAYPACK_SKIP_IF_UNSUPPORTED(GetParam());
+  const Scene big = scene_of(tools::random_scene(20000, 7)), small = scene_of(tools::random_scene(40, 8));
+  // One chunk each (16,384 rays at most): the second's last packet has 5
+  // rays, and the rows past them were last written by the first stream.
+  const StreamRays fill = scattered_rays(16384, -2.5f, 2.5f, 9), rays = scattered_rays(16384 - 11, -2.5f, 2.5f, 10);
+  for (Method m : kMethods) {
+    Options o;
+    o.isa = GetParam(), o.method = m, o.accel = Accel::Bvh, o.threads = 1;
+    StreamHits filled(fill.size());
+    ASSERT_TRUE(intersect(big, o, fill.size(), fill.view(), filled.view()).ok());
+    expect_bvh_matches_brute(small, GetParam(), m, rays, std::string("40 spheres after 20,000, ") + method_name(m));
   }
 }
 

@@ -95,10 +95,13 @@ inline void keep_packet_hit(WalkScratch& s, std::size_t p, std::size_t n, const 
   for (std::size_t k = 0; k < n; ++k) s.rays[p + k][kT] = t[k], s.rays[p + k][kId] = id[k];
 }
 
-/// The nearest hit that rows p on of the walk ended with.
+/// The nearest hit that rows p to p + n - 1 of the walk ended with; lanes
+/// past n are misses (their rows hold no ray of this packet: whatever an
+/// earlier chunk or call left there).
 template <class Lane>
-inline HitPacket<Lane> walked_hit(const WalkScratch& s, std::size_t p) {
-  return {record_field<Lane>(s.rays, p, kT), record_field<Lane>(s.rays, p, kId)};
+inline HitPacket<Lane> walked_hit(const WalkScratch& s, std::size_t p, std::size_t n) {
+  const Lane id = record_field<Lane>(s.rays, p, kId);
+  return {record_field<Lane>(s.rays, p, kT), select(first_lanes<Lane>(n), id, Lane(id_bits(-1)))};
 }
 
 /// Puts a packet's first n lanes at rows p to p + n - 1 of the walk (as
