@@ -183,6 +183,39 @@ inline xsimd::batch_bool<float, A> lanes_not(const xsimd::batch_bool<float, A>& 
   }
 }
 
+/// acc, with min(acc, v) (max_where: max) in the lanes of m. A lane whose v
+/// is NaN keeps acc: min and max pass over NaNs, as x86's minps and maxps
+/// do for a NaN first operand. One masked instruction on AVX-512; on AVX2
+/// the lanes outside m become NaN (all bits set) and minps passes over them.
+inline float min_where(float acc, bool m, float v) {
+  const float c = m ? v : acc;
+  return c < acc ? c : acc;  // minss
+}
+inline float max_where(float acc, bool m, float v) {
+  const float c = m ? v : acc;
+  return c > acc ? c : acc;  // maxss
+}
+template <class A>
+inline xsimd::batch<float, A> min_where(const xsimd::batch<float, A>& acc, const xsimd::batch_bool<float, A>& m,
+                                        const xsimd::batch<float, A>& v) {
+  if constexpr (xsimd::batch<float, A>::size == 16) {
+    return _mm512_mask_min_ps(acc, m, v, acc);
+  } else {
+    static_assert(xsimd::batch<float, A>::size == 8, "a width without min_where");
+    return _mm256_min_ps(_mm256_or_ps(v, lanes_not(m)), acc);
+  }
+}
+template <class A>
+inline xsimd::batch<float, A> max_where(const xsimd::batch<float, A>& acc, const xsimd::batch_bool<float, A>& m,
+                                        const xsimd::batch<float, A>& v) {
+  if constexpr (xsimd::batch<float, A>::size == 16) {
+    return _mm512_mask_max_ps(acc, m, v, acc);
+  } else {
+    static_assert(xsimd::batch<float, A>::size == 8, "a width without max_where");
+    return _mm256_max_ps(_mm256_or_ps(v, lanes_not(m)), acc);
+  }
+}
+
 template <class Lane>
 struct Vec3 {
   Lane x, y, z;

@@ -1,7 +1,8 @@
 // The scalar lane helpers the kernels use instead of libm or xsimd where
 // those differ between paths (kernel/src/lanes.hpp, float_bits.hpp): next_up
 // and float_next_down must give std::nextafter's bits, negate must flip the
-// sign bit of zeros too.
+// sign bit of zeros too, min_where and max_where must pass over lanes
+// outside their mask and over NaNs.
 // (The batch forms are checked through the cross-ISA tests: a wrong one makes
 // the AVX2 or AVX-512 results differ from the scalar path's.)
 #include <gtest/gtest.h>
@@ -56,6 +57,25 @@ TEST(LaneHelpers, NegateFlipsTheSignOfZero) {
   EXPECT_EQ(bits(raypack::lane_helpers_test::negate(0.f)), bits(-0.f));
   EXPECT_EQ(bits(raypack::lane_helpers_test::negate(-0.f)), bits(0.f));
   EXPECT_EQ(raypack::lane_helpers_test::negate(2.5f), -2.5f);
+}
+
+// A tile's origin box (shadow/tile_casters.hpp) grows by these: a lane
+// outside the mask, or a NaN point, leaves the bound as it was.
+TEST(LaneHelpers, MinAndMaxWherePassOverMaskedLanesAndNaN) {
+  using raypack::lane_helpers_test::max_where;
+  using raypack::lane_helpers_test::min_where;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(min_where(2.f, true, -3.f), -3.f);
+  EXPECT_EQ(min_where(2.f, true, 5.f), 2.f);
+  EXPECT_EQ(min_where(2.f, false, -3.f), 2.f);
+  EXPECT_EQ(min_where(2.f, true, nan), 2.f);
+  EXPECT_EQ(max_where(2.f, true, 5.f), 5.f);
+  EXPECT_EQ(max_where(2.f, true, -3.f), 2.f);
+  EXPECT_EQ(max_where(2.f, false, 5.f), 2.f);
+  EXPECT_EQ(max_where(2.f, true, nan), 2.f);
+  const float inf = std::numeric_limits<float>::infinity();
+  EXPECT_EQ(min_where(inf, true, 1e30f), 1e30f);  // an empty bound takes the first point
+  EXPECT_EQ(max_where(-inf, true, -1e30f), -1e30f);
 }
 
 }  // namespace

@@ -35,14 +35,15 @@ struct TileCasters {
 /// themselves, or from the points they offset (surface_point, shade.hpp)
 /// with the radii of their spheres, widened once by a bound of the offset
 /// (origin_offset_bound), so that a tile need not make the origins of
-/// packets whose occlusion rays no sphere can block. A NaN point is not
-/// bounded (min and max would drop it, and later the bounds before it): it
-/// marks the box, and the tile then tests every sphere.
+/// packets whose occlusion rays no sphere can block. min and max pass over a
+/// NaN point, which is safe: a ray from a NaN origin meets no sphere (it is
+/// the documented miss), so no caster need lie in its beam. None arises
+/// anyway: a lit lane has N·L > 0, so a finite normal, and tile_casters
+/// culls only scenes within 1e18 of the origin, where C + r·N is finite.
 template <class Lane>
 struct OriginBox {
   Vec3<Lane> lo, hi;
   Lane radius = Lane(0.f);  ///< the largest radius grown
-  MaskOf<Lane> nan = no_lanes<Lane>();
   OriginBox() {
     const Lane inf(std::numeric_limits<float>::infinity());
     lo = {inf, inf, inf}, hi = {-inf, -inf, -inf};
@@ -50,18 +51,18 @@ struct OriginBox {
   /// Surface points `o` on spheres of radii `r`.
   void grow(const Vec3<Lane>& o, const Lane& r, const MaskOf<Lane>& lanes) {
     grow(o, lanes);
-    radius = xsimd::max(radius, select(lanes, r, Lane(0.f)));
+    radius = max_where(radius, lanes, r);
   }
   /// Origins `o` (or points on spheres of radius 0).
   void grow(const Vec3<Lane>& o, const MaskOf<Lane>& lanes) {
-    using xsimd::max;
-    using xsimd::min;
-    const MaskOf<Lane> number = (o.x == o.x) && (o.y == o.y) && (o.z == o.z);
-    nan = nan || (lanes && lanes_not(number));
-    const MaskOf<Lane> in = lanes && number;
-    const Lane inf(std::numeric_limits<float>::infinity());
-    lo = {min(lo.x, select(in, o.x, inf)), min(lo.y, select(in, o.y, inf)), min(lo.z, select(in, o.z, inf))};
-    hi = {max(hi.x, select(in, o.x, -inf)), max(hi.y, select(in, o.y, -inf)), max(hi.z, select(in, o.z, -inf))};
+    if constexpr (kWidth<Lane> == 1) {
+      if (!lanes) return;  // one ray: a branch on its lit flag costs less
+      lo = {std::min(lo.x, o.x), std::min(lo.y, o.y), std::min(lo.z, o.z)};
+      hi = {std::max(hi.x, o.x), std::max(hi.y, o.y), std::max(hi.z, o.z)};
+    } else {
+      lo = {min_where(lo.x, lanes, o.x), min_where(lo.y, lanes, o.y), min_where(lo.z, lanes, o.z)};
+      hi = {max_where(hi.x, lanes, o.x), max_where(hi.y, lanes, o.y), max_where(hi.z, lanes, o.z)};
+    }
   }
 };
 
@@ -111,7 +112,6 @@ inline bool tile_casters(const detail::SceneView& s, const OriginBox<Lane>* boxe
   for (std::size_t l = 0; l < s.light_count; ++l) {
     out.begin[l] = n;
     const OriginBox<Lane>& box = boxes[l];
-    if (any(box.nan)) return false;
     float olo[3] = {reduce_min(box.lo.x), reduce_min(box.lo.y), reduce_min(box.lo.z)};
     float ohi[3] = {reduce_max(box.hi.x), reduce_max(box.hi.y), reduce_max(box.hi.z)};
     if (!(olo[0] <= ohi[0])) continue;  // no lit lane: no occlusion ray towards this light
