@@ -38,11 +38,16 @@ RAYPACK_HOT_INLINE Vec3<Lane> surface_point(const SphereLanes<Lane>& s, const Ve
   return s.center + n * s.radius;
 }
 
-/// min(v, FLT_MAX) for v >= 0, so +inf becomes the largest float.
-template <class Lane>
-inline Lane clamp_to_float_max(const Lane& v) {
-  const Lane top(std::numeric_limits<float>::max());
-  return select(v < top, v, top);
+/// min(v, FLT_MAX) for v >= 0, so +inf (and NaN) becomes the largest float:
+/// v < FLT_MAX ? v : FLT_MAX, which is minss and xsimd's min (minps, whose
+/// NaN first operand gives the second) in one instruction.
+inline float clamp_to_float_max(float v) {
+  const float top = std::numeric_limits<float>::max();
+  return v < top ? v : top;
+}
+template <class A>
+inline xsimd::batch<float, A> clamp_to_float_max(const xsimd::batch<float, A>& v) {
+  return xsimd::min(v, xsimd::batch<float, A>(std::numeric_limits<float>::max()));
 }
 
 /// What shading needs of a packet's hits before its lights: the hit lanes,
