@@ -116,7 +116,7 @@ inline Lane cut_packet(const detail::SceneView& scene, const detail::RenderSetti
 /// inlined: its arrays (about 26 KB at 16 lanes) are on the stack only while
 /// it runs.
 template <class Method, class Lane, RenderStage kLast = RenderStage::Store>
-__attribute__((noinline)) void render_tile_casting(const detail::SceneView& scene, const detail::CameraFrame& cam,
+__attribute__((noinline)) RAYPACK_NO_SLP void render_tile_casting(const detail::SceneView& scene, const detail::CameraFrame& cam,
                                 const detail::RenderSettings& settings, const detail::TileRect& tile,
                                 const uint32_t* listed, uint32_t listed_count, float* rgb, uint64_t* shadow_rays) {
   using Block = PacketBlock<Lane>;
@@ -131,7 +131,15 @@ __attribute__((noinline)) void render_tile_casting(const detail::SceneView& scen
   RayPacket<Lane> rays[kPackets];
   HitPacket<Lane> hits[kPackets];
   Surface<Lane> surfaces[kPackets];
-  OriginBox<Lane> boxes[TileCasters::kMaxLights];
+  // SIMD packets make their occlusion origins in shading, only where some
+  // caster may block their rays, and bound the casters by the surface
+  // points; one ray at a time, the origins cost less made here, where the
+  // casters are bounded by the origins themselves. One box of every hit
+  // lane serves all lights: it stays in registers and costs no light loop a
+  // packet, and its points that face away from a light only widen that
+  // light's beam.
+  constexpr bool kLazyOrigins = kWidth<Lane> > 1;
+  OriginBox<Lane> box;
   Lane cut_sum(0.f);  // a cut kernel's (kLast < Store) record of its stages
   std::size_t packets = 0;
   for (uint32_t y = tile.y0; y < tile.y1; y += Block::kRows)
@@ -151,28 +159,18 @@ __attribute__((noinline)) void render_tile_casting(const detail::SceneView& scen
     keep_cut(cam, tile, reduce_add(cut_sum), rgb);
     return;
   }
-  // SIMD packets make their occlusion origins in shading, only where some
-  // caster may block their rays, and bound the casters by the surface
-  // points; one ray at a time, the origins cost less made here, where the
-  // casters are bounded by the origins themselves.
-  constexpr bool kLazyOrigins = kWidth<Lane> > 1;
   for (std::size_t p = 0; p < packets; ++p) {
-    surfaces[p] = surface_of<Method>(scene, settings, rays[p], hits[p], !kLazyOrigins);
+    surface_into<Method>(surfaces[p], scene, settings, rays[p], hits[p], !kLazyOrigins);
     if (!any(surfaces[p].hit_mask)) continue;
     if constexpr (!runs(kLast, RenderStage::ShadowCasters)) {
       cut_sum = cut_sum + (surfaces[p].n.x + surfaces[p].n.y) + surfaces[p].n.z;
       continue;
     }
-    const SphereLanes<Lane>& sphere = surfaces[p].hits.sphere;
-    const Vec3<Lane> point = kLazyOrigins ? surface_point(sphere, surfaces[p].n) : surfaces[p].origin;
-    for (std::size_t l = 0; l < scene.light_count; ++l) {
-      Lane cos_theta;
-      const MaskOf<Lane> lit = lit_lanes(scene, surfaces[p], l, cos_theta);
-      if constexpr (kLazyOrigins) {
-        boxes[l].grow(point, sphere.radius, lit);
-      } else {
-        boxes[l].grow(point, lit);
-      }
+    if constexpr (kLazyOrigins) {
+      const SphereLanes<Lane>& sphere = surfaces[p].hits.sphere;
+      box.grow(surface_point(sphere, surfaces[p].n), sphere.radius, surfaces[p].hit_mask);
+    } else {
+      box.grow(surfaces[p].origin, surfaces[p].hit_mask);
     }
   }
   if constexpr (!runs(kLast, RenderStage::ShadowCasters)) {
@@ -180,7 +178,7 @@ __attribute__((noinline)) void render_tile_casting(const detail::SceneView& scen
     return;
   }
   TileCasters casters;
-  const bool culled = tile_casters<Method>(scene, boxes, casters);
+  const bool culled = tile_casters<Method>(scene, box, casters);
   if constexpr (!runs(kLast, RenderStage::Shading)) {
     keep_cut(cam, tile, float(culled ? casters.begin[scene.light_count] : 0u), rgb);
     return;

@@ -62,14 +62,16 @@ struct Surface {
   bool has_origin = false;
 };
 
-/// A packet's Surface; with `origins` false, the occlusion rays' origins
-/// are not made (a tile that knows which of its packets trace them).
+/// A packet's Surface, written into `out` (a tile's array: made in place,
+/// not copied there, whose piecewise stores would stall the wide loads of
+/// a copy); with `origins` false, the occlusion rays' origins are not made
+/// (a tile that knows which of its packets trace them).
 template <class Method, class Lane>
-inline Surface<Lane> surface_of(const detail::SceneView& s, const detail::RenderSettings& settings,
-                                const RayPacket<Lane>& ray, const HitPacket<Lane>& hit, bool origins = true) {
-  Surface<Lane> out;
+inline void surface_into(Surface<Lane>& out, const detail::SceneView& s, const detail::RenderSettings& settings,
+                         const RayPacket<Lane>& ray, const HitPacket<Lane>& hit, bool origins = true) {
   out.hit_mask = is_hit(hit);
-  if (!any(out.hit_mask)) return out;
+  out.has_origin = false;
+  if (!any(out.hit_mask)) return;
   // Surface data of the sphere each lane hit (broadcast when there is one).
   out.hits = hit_spheres(s, hit, out.hit_mask);
   out.n = Method::normal(ray, out.hits.sphere, hit.t);
@@ -77,6 +79,14 @@ inline Surface<Lane> surface_of(const detail::SceneView& s, const detail::Render
     out.origin = occlusion_origin(out.hits.sphere, out.n);
     out.has_origin = true;
   }
+}
+
+/// surface_into's Surface, returned.
+template <class Method, class Lane>
+inline Surface<Lane> surface_of(const detail::SceneView& s, const detail::RenderSettings& settings,
+                                const RayPacket<Lane>& ray, const HitPacket<Lane>& hit) {
+  Surface<Lane> out;
+  surface_into<Method>(out, s, settings, ray, hit);
   return out;
 }
 

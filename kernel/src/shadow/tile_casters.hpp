@@ -30,16 +30,15 @@ struct TileCasters {
   uint32_t count(std::size_t l) const { return begin[l + 1] - begin[l]; }
 };
 
-/// The bounds of a tile's occlusion-ray origins towards one light, grown a
-/// packet at a time over its lit lanes and reduced once: from the origins
-/// themselves, or from the points they offset (surface_point, shade.hpp)
-/// with the radii of their spheres, widened once by a bound of the offset
+/// The bounds of a tile's occlusion-ray origins, grown a packet at a time
+/// over its hit lanes and reduced once: from the origins themselves, or
+/// from the points they offset (surface_point, shade.hpp) with the radii of
+/// their spheres, widened once by a bound of the offset
 /// (origin_offset_bound), so that a tile need not make the origins of
 /// packets whose occlusion rays no sphere can block. min and max pass over a
-/// NaN point, which is safe: a ray from a NaN origin meets no sphere (it is
-/// the documented miss), so no caster need lie in its beam. None arises
-/// anyway: a lit lane has N·L > 0, so a finite normal, and tile_casters
-/// culls only scenes within 1e18 of the origin, where C + r·N is finite.
+/// NaN point, which is safe: in a scene within the 1e18 where tile_casters
+/// culls, a point is NaN only where the normal is, and a lane with a NaN
+/// normal casts no occlusion ray (N·L > 0 fails).
 template <class Lane>
 struct OriginBox {
   Vec3<Lane> lo, hi;
@@ -101,30 +100,32 @@ inline bool beam_reaches_sphere(const Beam& b, const float (&centre)[3], float r
   return !(tnear > tfar);
 }
 
-/// Fills `out` from the tile's origin box of each light (boxes[l]; an empty
-/// box, no lit lane, gives an empty list). False, and `out` unusable, when
-/// the lists would not fit or the bounds are not finite enough to cull with.
+/// Fills `out` from the box of the tile's occlusion-ray origins (an empty
+/// box, no hit lane, gives empty lists). False, and `out` unusable, when the
+/// lists would not fit or the bounds are not finite enough to cull with.
 template <class Method, class Lane>
-inline bool tile_casters(const detail::SceneView& s, const OriginBox<Lane>* boxes, TileCasters& out) {
+inline bool tile_casters(const detail::SceneView& s, const OriginBox<Lane>& box, TileCasters& out) {
   if (s.light_count > TileCasters::kMaxLights || s.box_lo == nullptr) return false;
   const float inf = std::numeric_limits<float>::infinity();
+  float olo[3] = {reduce_min(box.lo.x), reduce_min(box.lo.y), reduce_min(box.lo.z)};
+  float ohi[3] = {reduce_max(box.hi.x), reduce_max(box.hi.y), reduce_max(box.hi.z)};
+  if (!(olo[0] <= ohi[0])) {  // no hit lane: no occlusion ray
+    for (std::size_t l = 0; l <= s.light_count; ++l) out.begin[l] = 0;
+    return true;
+  }
+  // Far from the origin the products could overflow; such tiles test every sphere.
+  for (int k = 0; k < 3; ++k)
+    if (!(std::fabs(olo[k]) < 1e18f && std::fabs(ohi[k]) < 1e18f && std::fabs(s.box_lo[k]) < 1e18f &&
+          std::fabs(s.box_hi[k]) < 1e18f))
+      return false;
+  // The points' box, widened to hold the origins offset from them.
+  const float reach = std::max({std::fabs(olo[0]), std::fabs(olo[1]), std::fabs(olo[2]), std::fabs(ohi[0]),
+                                std::fabs(ohi[1]), std::fabs(ohi[2])});
+  const float widen = origin_offset_bound(reduce_max(box.radius), reach);
+  for (int k = 0; k < 3; ++k) olo[k] -= widen, ohi[k] += widen;
   uint32_t n = 0;
   for (std::size_t l = 0; l < s.light_count; ++l) {
     out.begin[l] = n;
-    const OriginBox<Lane>& box = boxes[l];
-    float olo[3] = {reduce_min(box.lo.x), reduce_min(box.lo.y), reduce_min(box.lo.z)};
-    float ohi[3] = {reduce_max(box.hi.x), reduce_max(box.hi.y), reduce_max(box.hi.z)};
-    if (!(olo[0] <= ohi[0])) continue;  // no lit lane: no occlusion ray towards this light
-    // Far from the origin the products could overflow; such tiles test every sphere.
-    for (int k = 0; k < 3; ++k)
-      if (!(std::fabs(olo[k]) < 1e18f && std::fabs(ohi[k]) < 1e18f && std::fabs(s.box_lo[k]) < 1e18f &&
-            std::fabs(s.box_hi[k]) < 1e18f))
-        return false;
-    // The points' box, widened to hold the origins offset from them.
-    const float reach = std::max({std::fabs(olo[0]), std::fabs(olo[1]), std::fabs(olo[2]), std::fabs(ohi[0]),
-                                  std::fabs(ohi[1]), std::fabs(ohi[2])});
-    const float widen = origin_offset_bound(reduce_max(box.radius), reach);
-    for (int k = 0; k < 3; ++k) olo[k] -= widen, ohi[k] += widen;
     const float dir[3] = {s.light_x[l], s.light_y[l], s.light_z[l]};
     const Beam beam = parallel_beam_of_box<Method>(olo, ohi, dir, 0.f);
     if constexpr (kWidth<Lane> == 1) {
