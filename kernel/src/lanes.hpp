@@ -26,11 +26,11 @@
 /// loop invariants reloaded) costs about as much as the test.
 #define RAYPACK_HOT_INLINE inline __attribute__((always_inline))
 
-/// For the tile kernels that keep packets in stack arrays (render_tile.hpp):
-/// g++'s SLP vectorizer packs neighbouring float fields of one-ray packets
-/// into vectors, and its narrow stores then feed wider loads of the same
-/// struct, which cannot forward and stall on every packet of the scalar
-/// path. SIMD packets are vectors already; the flag changes no rounding.
+/// For scalar kernels that write one-ray packets into stack arrays and read
+/// them back at once (render_tile.hpp's tile_surfaces_one_ray): g++'s SLP
+/// vectorizer packs neighbouring float fields into vectors, and its narrow
+/// stores then feed wider loads of the same struct, which cannot forward
+/// and stall on every packet. The flag changes no rounding.
 #if defined(__GNUC__) && !defined(__clang__)
 #define RAYPACK_NO_SLP __attribute__((optimize("no-tree-slp-vectorize")))
 #else

@@ -108,6 +108,63 @@ inline Lane cut_packet(const detail::SceneView& scene, const detail::RenderSetti
   }
 }
 
+/// The packets of a whole tile.
+template <class Lane>
+inline constexpr std::size_t kTilePackets =
+    (detail::kTileSize / PacketBlock<Lane>::kRows) * (detail::kTileSize / PacketBlock<Lane>::kCols);
+
+/// Pass 1's last stage of a casting tile (render_tile_casting): each
+/// packet's surface, into `surfaces`; returns the box of the origins of
+/// their occlusion rays (shadow/tile_casters.hpp). SIMD packets make their
+/// origins in shading, only where some caster may block their rays, and
+/// bound the casters by the surface points; one ray at a time, the origins
+/// cost less made here, where the casters are bounded by the origins
+/// themselves. One box of the lanes lit by some light serves all lights: it
+/// stays in registers, and its points that face away from one light only
+/// widen that light's beam. A cut kernel (kLast before ShadowCasters) adds
+/// the normals to `cut_sum` instead.
+template <class Method, class Lane, RenderStage kLast>
+inline OriginBox<Lane> tile_surfaces(const detail::SceneView& scene, const detail::RenderSettings& settings,
+                                     const RayPacket<Lane> (&rays)[kTilePackets<Lane>],
+                                     const HitPacket<Lane> (&hits)[kTilePackets<Lane>], std::size_t packets,
+                                     Surface<Lane> (&surfaces)[kTilePackets<Lane>], Lane& cut_sum) {
+  constexpr bool kLazyOrigins = kWidth<Lane> > 1;
+  OriginBox<Lane> box;  // a local, in registers: a store to `surfaces` could alias a caller's
+  for (std::size_t p = 0; p < packets; ++p) {
+    surface_into<Method>(surfaces[p], scene, settings, rays[p], hits[p], !kLazyOrigins);
+    const Surface<Lane>& surface = surfaces[p];
+    if (!any(surface.hit_mask)) continue;
+    if constexpr (!runs(kLast, RenderStage::ShadowCasters)) {
+      cut_sum = cut_sum + (surface.n.x + surface.n.y) + surface.n.z;
+      continue;
+    }
+    MaskOf<Lane> lit = no_lanes<Lane>();
+    for (std::size_t l = 0; l < scene.light_count; ++l) {
+      Lane cos_theta;
+      lit = lit || lit_lanes(scene, surface, l, cos_theta);
+    }
+    if constexpr (kLazyOrigins) {
+      box.grow(surface_point(surface.hits.sphere, surface.n), surface.hits.sphere.radius, lit);
+    } else {
+      box.grow(surface.origin, lit);
+    }
+  }
+  return box;
+}
+
+/// tile_surfaces for the scalar path: out of line and without SLP
+/// vectorization (RAYPACK_NO_SLP), because it reads each one-ray surface
+/// back as it writes it, and packed narrow stores would stall those loads.
+/// The rest of the scalar tile keeps SLP, which packs its four-sphere
+/// filter and its occlusion tests.
+template <class Method, RenderStage kLast>
+__attribute__((noinline)) RAYPACK_NO_SLP OriginBox<float> tile_surfaces_one_ray(
+    const detail::SceneView& scene, const detail::RenderSettings& settings,
+    const RayPacket<float> (&rays)[kTilePackets<float>], const HitPacket<float> (&hits)[kTilePackets<float>],
+    std::size_t packets, Surface<float> (&surfaces)[kTilePackets<float>], float& cut_sum) {
+  return tile_surfaces<Method, float, kLast>(scene, settings, rays, hits, packets, surfaces, cut_sum);
+}
+
 /// A brute-force tile with its list of spheres, Lambert-shaded with shadows,
 /// in two passes: every packet's nearest hit and surface first, then the
 /// spheres that can shadow the tile's lit points (shadow/tile_casters.hpp),
@@ -116,13 +173,13 @@ inline Lane cut_packet(const detail::SceneView& scene, const detail::RenderSetti
 /// inlined: its arrays (about 26 KB at 16 lanes) are on the stack only while
 /// it runs.
 template <class Method, class Lane, RenderStage kLast = RenderStage::Store>
-__attribute__((noinline)) RAYPACK_NO_SLP void render_tile_casting(const detail::SceneView& scene, const detail::CameraFrame& cam,
+__attribute__((noinline)) void render_tile_casting(const detail::SceneView& scene, const detail::CameraFrame& cam,
                                 const detail::RenderSettings& settings, const detail::TileRect& tile,
                                 const uint32_t* listed, uint32_t listed_count, float* rgb, uint64_t* shadow_rays) {
   using Block = PacketBlock<Lane>;
   static_assert(detail::kTileSize % Block::kRows == 0 && detail::kTileSize % Block::kCols == 0,
                 "a tile is a whole number of packet blocks");
-  constexpr std::size_t kPackets = (detail::kTileSize / Block::kRows) * (detail::kTileSize / Block::kCols);
+  constexpr std::size_t kPackets = kTilePackets<Lane>;
   const BlockOffsets<Lane> offsets;
   // Pass 1 runs stage by stage across the tile's packets (all camera rays,
   // then all nearest hits, then all surfaces): each stage's square roots and
@@ -131,15 +188,6 @@ __attribute__((noinline)) RAYPACK_NO_SLP void render_tile_casting(const detail::
   RayPacket<Lane> rays[kPackets];
   HitPacket<Lane> hits[kPackets];
   Surface<Lane> surfaces[kPackets];
-  // SIMD packets make their occlusion origins in shading, only where some
-  // caster may block their rays, and bound the casters by the surface
-  // points; one ray at a time, the origins cost less made here, where the
-  // casters are bounded by the origins themselves. One box of every hit
-  // lane serves all lights: it stays in registers and costs no light loop a
-  // packet, and its points that face away from a light only widen that
-  // light's beam.
-  constexpr bool kLazyOrigins = kWidth<Lane> > 1;
-  OriginBox<Lane> box;
   Lane cut_sum(0.f);  // a cut kernel's (kLast < Store) record of its stages
   std::size_t packets = 0;
   for (uint32_t y = tile.y0; y < tile.y1; y += Block::kRows)
@@ -159,19 +207,11 @@ __attribute__((noinline)) RAYPACK_NO_SLP void render_tile_casting(const detail::
     keep_cut(cam, tile, reduce_add(cut_sum), rgb);
     return;
   }
-  for (std::size_t p = 0; p < packets; ++p) {
-    surface_into<Method>(surfaces[p], scene, settings, rays[p], hits[p], !kLazyOrigins);
-    if (!any(surfaces[p].hit_mask)) continue;
-    if constexpr (!runs(kLast, RenderStage::ShadowCasters)) {
-      cut_sum = cut_sum + (surfaces[p].n.x + surfaces[p].n.y) + surfaces[p].n.z;
-      continue;
-    }
-    if constexpr (kLazyOrigins) {
-      const SphereLanes<Lane>& sphere = surfaces[p].hits.sphere;
-      box.grow(surface_point(sphere, surfaces[p].n), sphere.radius, surfaces[p].hit_mask);
-    } else {
-      box.grow(surfaces[p].origin, surfaces[p].hit_mask);
-    }
+  OriginBox<Lane> box;
+  if constexpr (kWidth<Lane> == 1) {
+    box = tile_surfaces_one_ray<Method, kLast>(scene, settings, rays, hits, packets, surfaces, cut_sum);
+  } else {
+    box = tile_surfaces<Method, Lane, kLast>(scene, settings, rays, hits, packets, surfaces, cut_sum);
   }
   if constexpr (!runs(kLast, RenderStage::ShadowCasters)) {
     keep_cut(cam, tile, reduce_add(cut_sum), rgb);
