@@ -39,9 +39,11 @@ inline bool store_block_vector(const Vec3<xsimd::batch<float, A>>& color, const 
   } else if constexpr (kWidth<Lane> == 8) {
     // Each 128-bit half is a block row (r0 r1 r2 r3), so both rows go
     // together by in-lane permutes and blends, which are cheaper than
-    // cross-lane permutes: rotated as R = r0 r3 r2 r1, G = g1 g0 g3 g2 and
-    // B = b2 b1 b0 b3, the row's three quads r0 g0 b0 r1, g1 b1 r2 g2 and
-    // b2 r3 g3 b3 each take one float from one of them in every position.
+    // cross-lane permutes of single floats: rotated as R = r0 r3 r2 r1,
+    // G = g1 g0 g3 g2 and B = b2 b1 b0 b3, the row's three quads
+    // r0 g0 b0 r1, g1 b1 r2 g2 and b2 r3 g3 b3 each take one float from one
+    // of them in every position. Whole halves then move to their rows.
+    static_assert(Block::kCols == 4 && Block::kRows == 2, "AVX2 packets are 4x2 blocks");
     const __m256 r = _mm256_permute_ps(__m256(color.x), _MM_SHUFFLE(1, 2, 3, 0));
     const __m256 g = _mm256_permute_ps(__m256(color.y), _MM_SHUFFLE(2, 3, 0, 1));
     const __m256 b = _mm256_permute_ps(__m256(color.z), _MM_SHUFFLE(3, 0, 1, 2));

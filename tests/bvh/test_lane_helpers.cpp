@@ -4,7 +4,9 @@
 // sign bit of zeros too, min_where and max_where must pass over lanes
 // outside their mask and over NaNs.
 // (The batch forms are checked through the cross-ISA tests: a wrong one makes
-// the AVX2 or AVX-512 results differ from the scalar path's.)
+// the AVX2 or AVX-512 results differ from the scalar path's. For min_where
+// and max_where that holds when they bound too little, which drops shadow
+// casters; bounding too much only costs time.)
 #include <gtest/gtest.h>
 
 #include <cfloat>

@@ -3,10 +3,12 @@
 // bit for bit on every path.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <string>
 
 #include "hardening_support.hpp"
 
@@ -169,35 +171,42 @@ TEST(HostileRender, ExtremeScenesGiveFinitePixelsAndSameBitsOnEveryPath) {
 
 // Lights at float's largest intensity sum to an irradiance beyond float:
 // shading saturates each channel at FLT_MAX (shade.hpp's clamp_to_float_max)
-// instead of writing inf, on every path alike.
+// instead of writing inf, on every path alike, so the brightest pixel is
+// albedo times FLT_MAX. Four lights take the brute-force casting tiles,
+// eight the packet-by-packet ones (more than TileCasters::kMaxLights).
 TEST(HostileRender, HugeLightsSaturateAtFloatMax) {
-  Scene scene;
-  Sphere sp;
-  sp.center[2] = -5.f, sp.radius = 1.f;
-  ASSERT_TRUE(scene.add_sphere(sp).ok());
-  for (int l = 0; l < 8; ++l) {  // each FLT_MAX / pi: four head-on exceed float
-    DistantLight light;
-    light.direction[0] = 0.01f * float(l), light.direction[1] = -0.01f, light.direction[2] = -1.f;
-    light.intensity = FLT_MAX;
-    ASSERT_TRUE(scene.add_distant_light(light).ok());
-  }
-  ASSERT_TRUE(scene.commit().ok());
-  const Camera cam = small_camera();
-  const std::size_t n = std::size_t(cam.width) * cam.height * 3;
-  std::vector<float> first;
-  for (Isa isa : supported_isas()) {
-    RenderOptions o;
-    o.isa = isa, o.threads = 1;
-    std::vector<float> rgb(n, -1.f);
-    ASSERT_TRUE(render(scene, cam, o, rgb.data()).ok()) << isa_name(isa);
-    std::size_t bad = 0, saturated = 0;
-    for (float v : rgb) bad += !std::isfinite(v), saturated += v > 1e37f;
-    EXPECT_EQ(bad, 0u) << isa_name(isa) << ": non-finite pixels";
-    EXPECT_GT(saturated, 0u) << isa_name(isa) << ": no pixel reached the clamp";
-    if (first.empty()) {
-      first = rgb;
-    } else {
-      EXPECT_EQ(std::memcmp(first.data(), rgb.data(), n * sizeof(float)), 0) << isa_name(isa) << " differs from scalar";
+  for (int lights : {4, 8}) {
+    SCOPED_TRACE(std::to_string(lights) + " lights");
+    Scene scene;
+    Sphere sp;
+    sp.center[2] = -5.f, sp.radius = 1.f;
+    ASSERT_TRUE(scene.add_sphere(sp).ok());
+    for (int l = 0; l < lights; ++l) {  // each FLT_MAX / pi: four head-on exceed float
+      DistantLight light;
+      light.direction[0] = 0.01f * float(l), light.direction[1] = -0.01f, light.direction[2] = -1.f;
+      light.intensity = FLT_MAX;
+      ASSERT_TRUE(scene.add_distant_light(light).ok());
+    }
+    ASSERT_TRUE(scene.commit().ok());
+    const Camera cam = small_camera();
+    const std::size_t n = std::size_t(cam.width) * cam.height * 3;
+    const float saturated = sp.albedo[0] * FLT_MAX;
+    std::vector<float> first;
+    for (Isa isa : supported_isas()) {
+      RenderOptions o;
+      o.isa = isa, o.threads = 1;
+      std::vector<float> rgb(n, -1.f);
+      ASSERT_TRUE(render(scene, cam, o, rgb.data()).ok()) << isa_name(isa);
+      std::size_t bad = 0;
+      float brightest = 0.f;
+      for (float v : rgb) bad += !std::isfinite(v), brightest = std::isfinite(v) ? std::max(brightest, v) : brightest;
+      EXPECT_EQ(bad, 0u) << isa_name(isa) << ": non-finite pixels";
+      EXPECT_EQ(brightest, saturated) << isa_name(isa) << ": the brightest pixel is not albedo * FLT_MAX";
+      if (first.empty()) {
+        first = rgb;
+      } else {
+        EXPECT_EQ(std::memcmp(first.data(), rgb.data(), n * sizeof(float)), 0) << isa_name(isa) << " differs from scalar";
+      }
     }
   }
 }

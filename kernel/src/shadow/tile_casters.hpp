@@ -31,14 +31,15 @@ struct TileCasters {
 };
 
 /// The bounds of a tile's occlusion-ray origins, grown a packet at a time
-/// over its hit lanes and reduced once: from the origins themselves, or
-/// from the points they offset (surface_point, shade.hpp) with the radii of
-/// their spheres, widened once by a bound of the offset
-/// (origin_offset_bound), so that a tile need not make the origins of
-/// packets whose occlusion rays no sphere can block. min and max pass over a
-/// NaN point, which is safe: in a scene within the 1e18 where tile_casters
-/// culls, a point is NaN only where the normal is, and a lane with a NaN
-/// normal casts no occlusion ray (N·L > 0 fails).
+/// over the lanes lit by some light (render_tile.hpp's tile_surfaces) and
+/// reduced once: from the origins themselves, or from the points they
+/// offset (surface_point, shade.hpp) with the radii of their spheres,
+/// widened once by a bound of the offset (origin_offset_bound), so that a
+/// tile need not make the origins of packets whose occlusion rays no sphere
+/// can block. min and max pass over a NaN point, and none is grown: the
+/// scene keeps centres finite and radii in [1e-18, 1e18], so a point or
+/// origin is NaN only where the normal has a NaN, and such a lane is never
+/// lit (N·L > 0 fails).
 template <class Lane>
 struct OriginBox {
   Vec3<Lane> lo, hi;
@@ -56,8 +57,8 @@ struct OriginBox {
   void grow(const Vec3<Lane>& o, const MaskOf<Lane>& lanes) {
     if constexpr (kWidth<Lane> == 1) {
       if (!lanes) return;  // one ray: a branch on its lit flag costs less
-      lo = {std::min(lo.x, o.x), std::min(lo.y, o.y), std::min(lo.z, o.z)};
-      hi = {std::max(hi.x, o.x), std::max(hi.y, o.y), std::max(hi.z, o.z)};
+      lo = {min_where(lo.x, true, o.x), min_where(lo.y, true, o.y), min_where(lo.z, true, o.z)};
+      hi = {max_where(hi.x, true, o.x), max_where(hi.y, true, o.y), max_where(hi.z, true, o.z)};
     } else {
       lo = {min_where(lo.x, lanes, o.x), min_where(lo.y, lanes, o.y), min_where(lo.z, lanes, o.z)};
       hi = {max_where(hi.x, lanes, o.x), max_where(hi.y, lanes, o.y), max_where(hi.z, lanes, o.z)};
@@ -101,7 +102,7 @@ inline bool beam_reaches_sphere(const Beam& b, const float (&centre)[3], float r
 }
 
 /// Fills `out` from the box of the tile's occlusion-ray origins (an empty
-/// box, no hit lane, gives empty lists). False, and `out` unusable, when the
+/// box, no lit lane, gives empty lists). False, and `out` unusable, when the
 /// lists would not fit or the bounds are not finite enough to cull with.
 template <class Method, class Lane>
 inline bool tile_casters(const detail::SceneView& s, const OriginBox<Lane>& box, TileCasters& out) {
@@ -109,7 +110,7 @@ inline bool tile_casters(const detail::SceneView& s, const OriginBox<Lane>& box,
   const float inf = std::numeric_limits<float>::infinity();
   float olo[3] = {reduce_min(box.lo.x), reduce_min(box.lo.y), reduce_min(box.lo.z)};
   float ohi[3] = {reduce_max(box.hi.x), reduce_max(box.hi.y), reduce_max(box.hi.z)};
-  if (!(olo[0] <= ohi[0])) {  // no hit lane: no occlusion ray
+  if (!(olo[0] <= ohi[0])) {  // no lit lane: no occlusion ray
     for (std::size_t l = 0; l <= s.light_count; ++l) out.begin[l] = 0;
     return true;
   }
