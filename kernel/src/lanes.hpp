@@ -198,14 +198,8 @@ inline xsimd::batch_bool<float, A> lanes_not(const xsimd::batch_bool<float, A>& 
 /// is NaN keeps acc: min and max pass over NaNs, as x86's minps and maxps
 /// do for a NaN first operand. One masked instruction on AVX-512; on AVX2
 /// the lanes outside m become NaN (all bits set) and minps passes over them.
-inline float min_where(float acc, bool m, float v) {
-  const float c = m ? v : acc;
-  return c < acc ? c : acc;  // minss
-}
-inline float max_where(float acc, bool m, float v) {
-  const float c = m ? v : acc;
-  return c > acc ? c : acc;  // maxss
-}
+inline float min_where(float acc, bool m, float v) { return m ? (v < acc ? v : acc) : acc; }  // minss
+inline float max_where(float acc, bool m, float v) { return m ? (v > acc ? v : acc) : acc; }  // maxss
 template <class A>
 inline xsimd::batch<float, A> min_where(const xsimd::batch<float, A>& acc, const xsimd::batch_bool<float, A>& m,
                                         const xsimd::batch<float, A>& v) {
