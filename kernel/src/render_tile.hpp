@@ -129,7 +129,9 @@ inline OriginBox<Lane> tile_surfaces(const detail::SceneView& scene, const detai
                                      const HitPacket<Lane> (&hits)[kTilePackets<Lane>], std::size_t packets,
                                      Surface<Lane> (&surfaces)[kTilePackets<Lane>], Lane& cut_sum) {
   constexpr bool kLazyOrigins = kWidth<Lane> > 1;
-  OriginBox<Lane> box;  // a local, in registers: a store to `surfaces` could alias a caller's
+  // A local, so it stays in registers: a caller's box could alias the
+  // stores to `surfaces`, and would be reloaded after each of them.
+  OriginBox<Lane> box;
   for (std::size_t p = 0; p < packets; ++p) {
     surface_into<Method>(surfaces[p], scene, settings, rays[p], hits[p], !kLazyOrigins);
     const Surface<Lane>& surface = surfaces[p];
