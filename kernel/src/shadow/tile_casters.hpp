@@ -57,12 +57,9 @@ struct OriginBox {
   void grow(const Vec3<Lane>& o, const MaskOf<Lane>& lanes) {
     if constexpr (kWidth<Lane> == 1) {
       if (!lanes) return;  // one ray: a branch on its lit flag costs less
-      lo = {min_where(lo.x, true, o.x), min_where(lo.y, true, o.y), min_where(lo.z, true, o.z)};
-      hi = {max_where(hi.x, true, o.x), max_where(hi.y, true, o.y), max_where(hi.z, true, o.z)};
-    } else {
-      lo = {min_where(lo.x, lanes, o.x), min_where(lo.y, lanes, o.y), min_where(lo.z, lanes, o.z)};
-      hi = {max_where(hi.x, lanes, o.x), max_where(hi.y, lanes, o.y), max_where(hi.z, lanes, o.z)};
     }
+    lo = {min_where(lo.x, lanes, o.x), min_where(lo.y, lanes, o.y), min_where(lo.z, lanes, o.z)};
+    hi = {max_where(hi.x, lanes, o.x), max_where(hi.y, lanes, o.y), max_where(hi.z, lanes, o.z)};
   }
 };
 
