@@ -14,6 +14,7 @@ add_executable(raypack_bench
   families_baselines.cpp
   families_profile.cpp
   families_streams.cpp
+  families_floor.cpp
   baselines/textbook.cpp)
 target_link_libraries(raypack_bench PRIVATE raypack_tooling benchmark::benchmark Threads::Threads)
 target_compile_options(raypack_bench PRIVATE -Wall -Wextra)

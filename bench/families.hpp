@@ -18,6 +18,8 @@ void register_baseline_families();
 void register_profile_families();
 /// Incoherent and camera ray streams, raypack and Embree (families_streams.cpp).
 void register_stream_families();
+/// Framebuffer writes alone, in the renderer's tile order and in row order (families_floor.cpp).
+void register_floor_families();
 
 /// An entry that appears in the output as skipped with `why` (never dropped silently).
 void register_skipped(const std::string& name, const std::string& why);

@@ -93,6 +93,7 @@ int main(int argc, char** argv) {
   raypack::bench::register_baseline_families();
   raypack::bench::register_profile_families();
   raypack::bench::register_stream_families();
+  raypack::bench::register_floor_families();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

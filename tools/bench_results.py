@@ -119,6 +119,13 @@ def results_markdown(path, data, context, results, skipped):
                 "Add spheres + commit (raypack) against fill buffer + rtcCommitScene (Embree), wall time, "
                 "ms; 'x embree' > 1 means raypack builds faster.", ""]
         out.append(md_table(headers, rows))
+    headers, rows = bench_table.floor_rows(path)
+    if rows:
+        out += ["", "## floor", "",
+                "A 1024x768 RGB float framebuffer written alone, no render (bench/families_floor.cpp): "
+                "in the renderer's tile order and in row order; on N threads each writes a contiguous "
+                "1/N of the image every frame. 'ms a frame' is wall time on all cores.", ""]
+        out.append(md_table(headers, rows))
     if skipped:
         out += ["", "## Not run", ""]
         out += [f"- `{name}`: {why}" for name, why in skipped]

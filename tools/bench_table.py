@@ -50,7 +50,7 @@ def load(path):
         if len(parts) < 5 or not parts[4].startswith("threads:"):
             continue
         family, impl, variant, scene = parts[:4]
-        if family == "profile":  # stage counters, not rays per second: print_profile reads them
+        if family in ("profile", "floor"):  # not rays per second: print_profile and floor_rows read them
             continue
         threads = int(parts[4].split(":")[1])
         name = "/".join(parts[:5])
@@ -156,6 +156,48 @@ def build_rows(results):
         rows.append([scene, str(threads), fmt(rt), fmt(et), fmt(ratio(et, rt), 2),
                      fmt(r.get("bytes_per_sphere") if r else None)])
     return headers, rows
+
+
+def floor_rows(path):
+    """The floor family (bench/families_floor.cpp): (headers, rows). Google Benchmark divides a
+    threaded run's time by every thread's iterations, so a frame (each thread writing its share
+    at once) takes the reported time times the threads."""
+    with open(path) as f:
+        data = json.load(f)
+    has_median = any(b.get("aggregate_name") == "median" for b in data.get("benchmarks", []))
+    frames = {}
+    for b in data.get("benchmarks", []):
+        name = b.get("run_name", b["name"])
+        if not name.startswith("floor/") or b.get("error_occurred"):
+            continue
+        if (b.get("aggregate_name") == "median") != has_median:
+            continue
+        parts = name.split("/")
+        threads = int(next(p for p in parts if p.startswith("threads:")).split(":")[1])
+        scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b.get("time_unit", "ns")]
+        frames[(parts[2], parts[3], threads)] = (b["real_time"] * scale * threads, b.get("image_bytes"))
+    headers = ["order", "image", "threads", "ms a frame", "GB/s", "vs 1 thread", "x row-order"]
+    rows = []
+    for order, image, threads in sorted(frames, key=lambda k: (k[0] != "tile-order", k[1], k[2])):
+        ms, image_bytes = frames[(order, image, threads)]
+        one = frames.get((order, image, 1))
+        row_order = frames.get(("row-order", image, threads))
+        rows.append([order, image, str(threads), fmt(ms, 3),
+                     fmt(image_bytes / (ms * 1e6) if image_bytes else None),
+                     fmt(ratio(one[0], ms) if one and threads > 1 else None, 2),
+                     fmt(ratio(row_order[0], ms) if row_order else None, 2)])
+    return headers, rows
+
+
+def print_floor(path, out=sys.stdout):
+    """The framebuffer-write floor under a render: tile order against row order, one thread and all cores."""
+    headers, rows = floor_rows(path)
+    if not rows:
+        return
+    print("\n== floor: a 1024x768 RGB float framebuffer written alone (no render)", file=out)
+    print(" ".join(f"{h:>12s}" for h in headers), file=out)
+    for row in rows:
+        print(" ".join(f"{c:>12s}" for c in row), file=out)
 
 
 def print_build(results, out=sys.stdout):
@@ -301,6 +343,7 @@ def main(argv):
           " one thread: thread CPU time, all cores: wall time")
     print_tables(results)
     print_build(results)
+    print_floor(argv[1])
     print_streams(results)
     print_targets(results)
     print_profile(argv[1])
