@@ -10,7 +10,9 @@
 #include <atomic>
 #include <chrono>
 #include <cstring>
+#include <random>
 #include <thread>
+#include <vector>
 
 #include "test_support.hpp"
 #include "workers.hpp"
@@ -105,22 +107,63 @@ TEST(WorkerPoolSlots, APoolThreadIsTheSameWorkerEveryCall) {
 }
 
 /// The items each worker of `workers` takes when only those in `come` run,
-/// one after another, in that order.
-std::vector<std::vector<uint64_t>> taken_in_turn(uint64_t count, unsigned workers, const std::vector<unsigned>& come) {
-  detail::Shares shares(count, workers);
+/// one after another, in that order; a take hands out at most `most`.
+std::vector<std::vector<uint64_t>> taken_in_turn(uint64_t count, unsigned workers, const std::vector<unsigned>& come,
+                                                 uint64_t most = 1) {
+  detail::Shares shares(count, workers, most);
   std::vector<std::vector<uint64_t>> taken(workers);
   for (unsigned w : come) shares.run(w, [&](uint64_t i) { taken[w].push_back(i); });
   return taken;
 }
 
-TEST(Shares, AWorkerTakesItsOwnShareFirstThenTheOthersFromTheirBack) {
-  // 10 items, 2 workers: shares [0, 5) and [5, 10). Worker 1 alone takes its
-  // own from the front, then worker 0's from the back.
-  EXPECT_THAT(taken_in_turn(10, 2, {1})[1], ::testing::ElementsAre(5, 6, 7, 8, 9, 4, 3, 2, 1, 0));
+TEST(Shares, PartnersWorkTowardsEachOtherThenHelpTheOthersFromTheirBack) {
+  // 10 items, 2 workers: shares [0, 5) and [5, 10). Worker 0 alone takes its
+  // own from the front, then its partner's from the front; worker 1 alone
+  // its own from the back, then its partner's from the back.
+  EXPECT_THAT(taken_in_turn(10, 2, {0})[0], ::testing::ElementsAre(0, 1, 2, 3, 4, 5, 6, 7, 8, 9));
+  EXPECT_THAT(taken_in_turn(10, 2, {1})[1], ::testing::ElementsAre(9, 8, 7, 6, 5, 4, 3, 2, 1, 0));
   // 7 items, 3 workers: [0, 3), [3, 5), [5, 7), the larger shares first.
+  // Worker 0 and its partner's share, then worker 2's share from the back.
   const auto taken = taken_in_turn(7, 3, {0, 1, 2});
-  EXPECT_THAT(taken[0], ::testing::ElementsAre(0, 1, 2, 4, 3, 6, 5));
+  EXPECT_THAT(taken[0], ::testing::ElementsAre(0, 1, 2, 3, 4, 6, 5));
   EXPECT_TRUE(taken[1].empty() && taken[2].empty());
+}
+
+TEST(Shares, TakesShrinkAsAShareRunsOut) {
+  // 20 items, 2 workers, at most 4 a take: worker 1's share [10, 20) from
+  // the back, each take at most a quarter (2 x 2 workers) of what is left:
+  // [18, 20), [16, 18), then single items; each take's items in order.
+  EXPECT_THAT(taken_in_turn(20, 2, {1}, 4)[1],
+              ::testing::ElementsAre(18, 19, 16, 17, 15, 14, 13, 12, 11, 10, 8, 9, 6, 7, 5, 4, 3, 2, 1, 0));
+  // One worker, at most 10 a take (and at most half of what is left): every
+  // item once, in order.
+  const auto alone = taken_in_turn(100, 1, {0}, 10)[0];
+  ASSERT_EQ(alone.size(), 100u);
+  for (uint64_t i = 0; i < 100; ++i) EXPECT_EQ(alone[i], i);
+}
+
+TEST(Shares, PartnersMeetAtOnePointWhateverTheTiming) {
+  // Two workers on threads, their items slowed at random: each one's items
+  // are one contiguous stretch, worker 0's below worker 1's.
+  for (int round = 0; round < 50; ++round) {
+    detail::Shares shares(96, 2, 8);
+    std::vector<std::atomic<int>> by(96);
+    std::vector<std::thread> threads;
+    for (unsigned w = 0; w < 2; ++w)
+      threads.emplace_back([&, w] {
+        std::minstd_rand spin(unsigned(round * 2 + w + 1));
+        shares.run(w, [&](uint64_t i) {
+          by[i].store(int(w) + 1);
+          for (volatile unsigned k = spin() % 2000; k > 0; k = k - 1) {
+          }
+        });
+      });
+    for (std::thread& t : threads) t.join();
+    uint64_t meet = 0;
+    while (meet < 96 && by[meet].load() == 1) ++meet;
+    for (uint64_t i = meet; i < 96; ++i)
+      ASSERT_EQ(by[i].load(), 2) << "round " << round << ": item " << i << " after worker 0's stretch [0, " << meet << ")";
+  }
 }
 
 TEST(Shares, EveryItemOnceWhicheverWorkersComeAndWhenever) {

@@ -115,35 +115,36 @@ Status render_stages(const Scene& scene, const Camera& camera, const RenderOptio
   // when there are bands enough for 8 runs a thread. Threads that write into
   // one cache line slow each other down, and single 16x16 tiles handed out
   // in turn would share a line of the framebuffer with their neighbours at
-  // every row.
+  // every row. Near the end of a share the runs get shorter (workers.hpp),
+  // down to single tiles: bands can differ in cost many times over (sky
+  // against a crowd of spheres), and a worker still in a costly band while
+  // the others are done would hold up the whole frame.
   const uint64_t runs_wanted = uint64_t(threads) * 8;
   const uint64_t run = tiles_y >= runs_wanted ? tiles_x : std::max<uint64_t>(1, tile_count / runs_wanted);
   const uint64_t run_count = (tile_count + run - 1) / run;
   // More workers than runs only costs thread starts.
   threads = unsigned(std::min<uint64_t>(threads, run_count));
 
-  // Runs are handed out in home shares (workers.hpp): frame after frame a
+  // Tiles are handed out in home shares (workers.hpp): frame after frame a
   // worker renders mostly the same bands, which stay in its core's caches.
   // Every pixel is computed by the same code whichever thread takes its
   // tile, so the image does not depend on the thread count or the order.
   std::optional<detail::Shares> shares;
   std::vector<uint64_t> shadow_rays;
   try {
-    shares.emplace(run_count, threads);
+    shares.emplace(tile_count, threads, run);
     shadow_rays.assign(threads, 0);
   } catch (const std::bad_alloc&) {
     return {StatusCode::OutOfMemory, "render: out of memory for the workers' shares"};
   }
   auto worker = [&](unsigned w) {
     uint64_t local = 0;  // one write to the shared counts at the end, for the same reason
-    shares->run(w, [&](uint64_t r) {
-      for (uint64_t t = r * run; t < std::min(tile_count, (r + 1) * run); ++t) {
-        const uint32_t tx = uint32_t(t % tiles_x), ty = uint32_t(t / tiles_x);
-        const detail::TileRect tile{tx * detail::kTileSize, ty * detail::kTileSize,
-                                    std::min(frame.width, (tx + 1) * detail::kTileSize),
-                                    std::min(frame.height, (ty + 1) * detail::kTileSize)};
-        render_tile(view, frame, settings, tile, rgb, &local);
-      }
+    shares->run(w, [&](uint64_t t) {
+      const uint32_t tx = uint32_t(t % tiles_x), ty = uint32_t(t / tiles_x);
+      const detail::TileRect tile{tx * detail::kTileSize, ty * detail::kTileSize,
+                                  std::min(frame.width, (tx + 1) * detail::kTileSize),
+                                  std::min(frame.height, (ty + 1) * detail::kTileSize)};
+      render_tile(view, frame, settings, tile, rgb, &local);
     });
     shadow_rays[w] = local;
   };

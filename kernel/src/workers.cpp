@@ -180,7 +180,8 @@ void run_own_threads(unsigned threads, const std::function<void(unsigned)>& work
 
 }  // namespace
 
-Shares::Shares(uint64_t count, unsigned workers) : ranges_(new Range[workers]), workers_(workers) {
+Shares::Shares(uint64_t count, unsigned workers, uint64_t most)
+    : ranges_(new Range[workers]), workers_(workers), most_(most) {
   // Shares differ by at most one item, the larger first.
   const uint64_t each = count / workers, extra = count % workers;
   uint64_t begin = 0;
@@ -191,14 +192,19 @@ Shares::Shares(uint64_t count, unsigned workers) : ranges_(new Range[workers]), 
   }
 }
 
-uint64_t Shares::take(unsigned s, bool front) {
+bool Shares::take(unsigned s, bool front, uint64_t* first, uint64_t* end) {
   std::atomic<uint64_t>& span = ranges_[s].span;
   uint64_t v = span.load(std::memory_order_relaxed);
   for (;;) {
-    const uint64_t first = v & 0xffffffffu, end = v >> 32;
-    if (first >= end) return kNone;
-    const uint64_t rest = front ? v + 1 : v - (uint64_t(1) << 32);
-    if (span.compare_exchange_weak(v, rest, std::memory_order_relaxed)) return front ? first : end - 1;
+    const uint64_t a = v & 0xffffffffu, b = v >> 32;
+    if (a >= b) return false;
+    const uint64_t n = std::min(most_, std::max<uint64_t>(1, (b - a) / (2 * uint64_t(workers_))));
+    const uint64_t rest = front ? v + n : v - (n << 32);
+    if (span.compare_exchange_weak(v, rest, std::memory_order_relaxed)) {
+      *first = front ? a : b - n;
+      *end = front ? a + n : b;
+      return true;
+    }
   }
 }
 

@@ -24,38 +24,66 @@ namespace raypack::detail {
 /// makes a new pool (the parent's threads do not exist there).
 void run_workers(unsigned threads, const std::function<void(unsigned)>& work);
 
-/// Items [0, count) handed to `workers` workers, each with a home share:
-/// worker w takes the items of its own contiguous share from the front, then
-/// helps with the others' shares from their back. Calls with the same count
-/// and workers give a worker mostly the same items each time, so what it
-/// writes (a band of the framebuffer, a chunk of hits) stays in its core's
-/// caches instead of moving to the other core's every frame; every item is
-/// still done when some worker never comes (run_workers).
+/// Items [0, count) handed to `workers` workers, each with a home share of
+/// contiguous items. Calls with the same count and workers give a worker
+/// mostly the same items each time, so what it writes (a band of the
+/// framebuffer, a chunk of hits) stays in its core's caches instead of
+/// moving to the other core's every frame; every item is still done when
+/// some worker never comes (run_workers).
+///
+/// Workers go in pairs, 2k and 2k + 1, towards each other: 2k takes its own
+/// share from the front and then its partner's from the front, 2k + 1 its
+/// own from the back and then its partner's from the back; then each helps
+/// the other shares from their back. So the two meet at one point, wherever
+/// that falls: what each writes stays one contiguous stretch. Where two
+/// cores' stretches touch, each core's prefetching reaches into the other's
+/// lines and the cores take them from each other, which costs a frame more
+/// than a few short runs at the end would: a worker that ran its own share
+/// front to back and then helped its partner from the back would cut the
+/// framebuffer into three stretches.
+///
+/// A take hands out up to `most` items at once, but never more than a
+/// 2 x workers-th of what its share has left: whole runs (a band of tiles)
+/// while there is plenty, then ever smaller pieces, so that near the end
+/// no worker is still busy with a long run while the others have nothing
+/// left to take.
 class Shares {
  public:
-  /// count < 2^32 (a render's runs, a stream's chunks); workers >= 1. Throws
-  /// std::bad_alloc.
-  Shares(uint64_t count, unsigned workers);
+  /// count < 2^32 (a render's tiles, a stream's chunks); workers >= 1;
+  /// most >= 1. Throws std::bad_alloc.
+  Shares(uint64_t count, unsigned workers, uint64_t most = 1);
   /// Worker w's part: calls work(i) for each item it gets.
   template <class Work>
   void run(unsigned w, Work&& work) {
-    for (uint64_t i; (i = take(w, true)) != kNone;) work(i);
-    for (unsigned k = 1; k < workers_; ++k)
-      for (uint64_t i; (i = take((w + k) % workers_, false)) != kNone;) work(i);
+    const bool front = w % 2 == 0;
+    const unsigned partner = w ^ 1u;
+    uint64_t first, end;
+    while (take(w, front, &first, &end))
+      for (uint64_t i = first; i < end; ++i) work(i);
+    if (partner < workers_)
+      while (take(partner, front, &first, &end))
+        for (uint64_t i = first; i < end; ++i) work(i);
+    for (unsigned k = 1; k < workers_; ++k) {
+      const unsigned s = (w + k) % workers_;
+      if (s == partner) continue;
+      while (take(s, false, &first, &end))
+        for (uint64_t i = first; i < end; ++i) work(i);
+    }
   }
 
  private:
-  static constexpr uint64_t kNone = ~uint64_t(0);
   /// A share's items not yet taken, [front, back), packed in one word so that
   /// the owner and a helper never take the same item.
   struct alignas(64) Range {
     std::atomic<uint64_t> span{0};  ///< front in the low 32 bits, back in the high
   };
-  /// The next item of share s from its front or its back; kNone when empty.
-  uint64_t take(unsigned s, bool front);
+  /// The next items [*first, *end) of share s, from its front or its back;
+  /// false when it is empty.
+  bool take(unsigned s, bool front, uint64_t* first, uint64_t* end);
 
   std::unique_ptr<Range[]> ranges_;
   unsigned workers_;
+  uint64_t most_;
 };
 
 /// The most workers a call gets: four a core (more only adds switching), at
