@@ -109,31 +109,45 @@ TEST(WorkerPoolSlots, APoolThreadIsTheSameWorkerEveryCall) {
 /// The items each worker of `workers` takes when only those in `come` run,
 /// one after another, in that order; a take hands out at most `most`.
 std::vector<std::vector<uint64_t>> taken_in_turn(uint64_t count, unsigned workers, const std::vector<unsigned>& come,
-                                                 uint64_t most = 1) {
-  detail::Shares shares(count, workers, most);
+                                                 uint64_t most = 1,
+                                                 detail::ShareOrder order = detail::ShareOrder::Forward) {
+  detail::Shares shares(count, workers, most, order);
   std::vector<std::vector<uint64_t>> taken(workers);
   for (unsigned w : come) shares.run(w, [&](uint64_t i) { taken[w].push_back(i); });
   return taken;
 }
 
+TEST(Shares, AWorkerTakesItsOwnShareFirstThenTheOthersFromTheirBack) {
+  // 10 items, 2 workers: shares [0, 5) and [5, 10). Worker 1 alone takes its
+  // own from the front, then worker 0's from the back.
+  EXPECT_THAT(taken_in_turn(10, 2, {1})[1], ::testing::ElementsAre(5, 6, 7, 8, 9, 4, 3, 2, 1, 0));
+  // 7 items, 3 workers: [0, 3), [3, 5), [5, 7), the larger shares first.
+  const auto taken = taken_in_turn(7, 3, {0, 1, 2});
+  EXPECT_THAT(taken[0], ::testing::ElementsAre(0, 1, 2, 4, 3, 6, 5));
+  EXPECT_TRUE(taken[1].empty() && taken[2].empty());
+}
+
 TEST(Shares, PartnersWorkTowardsEachOtherThenHelpTheOthersFromTheirBack) {
+  constexpr auto kTowards = detail::ShareOrder::Towards;
   // 10 items, 2 workers: shares [0, 5) and [5, 10). Worker 0 alone takes its
   // own from the front, then its partner's from the front; worker 1 alone
   // its own from the back, then its partner's from the back.
-  EXPECT_THAT(taken_in_turn(10, 2, {0})[0], ::testing::ElementsAre(0, 1, 2, 3, 4, 5, 6, 7, 8, 9));
-  EXPECT_THAT(taken_in_turn(10, 2, {1})[1], ::testing::ElementsAre(9, 8, 7, 6, 5, 4, 3, 2, 1, 0));
+  EXPECT_THAT(taken_in_turn(10, 2, {0}, 1, kTowards)[0], ::testing::ElementsAre(0, 1, 2, 3, 4, 5, 6, 7, 8, 9));
+  EXPECT_THAT(taken_in_turn(10, 2, {1}, 1, kTowards)[1], ::testing::ElementsAre(9, 8, 7, 6, 5, 4, 3, 2, 1, 0));
   // 7 items, 3 workers: [0, 3), [3, 5), [5, 7), the larger shares first.
-  // Worker 0 and its partner's share, then worker 2's share from the back.
-  const auto taken = taken_in_turn(7, 3, {0, 1, 2});
+  // Worker 0, its partner's share, then worker 2's (who has no partner) from the back.
+  const auto taken = taken_in_turn(7, 3, {0, 1, 2}, 1, kTowards);
   EXPECT_THAT(taken[0], ::testing::ElementsAre(0, 1, 2, 3, 4, 6, 5));
   EXPECT_TRUE(taken[1].empty() && taken[2].empty());
+  // Worker 2 alone: its own share from the front, then the others' from their back.
+  EXPECT_THAT(taken_in_turn(7, 3, {2}, 1, kTowards)[2], ::testing::ElementsAre(5, 6, 2, 1, 0, 4, 3));
 }
 
 TEST(Shares, TakesShrinkAsAShareRunsOut) {
   // 20 items, 2 workers, at most 4 a take: worker 1's share [10, 20) from
   // the back, each take at most a quarter (2 x 2 workers) of what is left:
   // [18, 20), [16, 18), then single items; each take's items in order.
-  EXPECT_THAT(taken_in_turn(20, 2, {1}, 4)[1],
+  EXPECT_THAT(taken_in_turn(20, 2, {1}, 4, detail::ShareOrder::Towards)[1],
               ::testing::ElementsAre(18, 19, 16, 17, 15, 14, 13, 12, 11, 10, 8, 9, 6, 7, 5, 4, 3, 2, 1, 0));
   // One worker, at most 10 a take (and at most half of what is left): every
   // item once, in order.
@@ -146,7 +160,7 @@ TEST(Shares, PartnersMeetAtOnePointWhateverTheTiming) {
   // Two workers on threads, their items slowed at random: each one's items
   // are one contiguous stretch, worker 0's below worker 1's.
   for (int round = 0; round < 50; ++round) {
-    detail::Shares shares(96, 2, 8);
+    detail::Shares shares(96, 2, 8, detail::ShareOrder::Towards);
     std::vector<std::atomic<int>> by(96);
     std::vector<std::thread> threads;
     for (unsigned w = 0; w < 2; ++w)
@@ -168,21 +182,23 @@ TEST(Shares, PartnersMeetAtOnePointWhateverTheTiming) {
 
 TEST(Shares, EveryItemOnceWhicheverWorkersComeAndWhenever) {
   for (uint64_t count : {0u, 1u, 2u, 7u, 48u, 1000u})
-    for (unsigned workers : {1u, 2u, 3u, 8u}) {
-      // Some workers never come; those that do run at once on threads.
-      for (unsigned skip = 0; skip < workers; ++skip) {
-        detail::Shares shares(count, workers);
-        std::vector<std::atomic<int>> times(count);
-        std::vector<std::thread> threads;
-        for (unsigned w = 0; w < workers; ++w)
-          if (w != skip || workers == 1)
-            threads.emplace_back([&, w] { shares.run(w, [&](uint64_t i) { times[i].fetch_add(1); }); });
-        for (std::thread& t : threads) t.join();
-        for (uint64_t i = 0; i < count; ++i)
-          ASSERT_EQ(times[i].load(), 1) << "item " << i << " of " << count << ", " << workers
-                                        << " workers, worker " << skip << " absent";
-      }
-    }
+    for (unsigned workers : {1u, 2u, 3u, 8u})
+      for (uint64_t most : {1u, 5u})
+        for (detail::ShareOrder order : {detail::ShareOrder::Forward, detail::ShareOrder::Towards}) {
+          // Some workers never come; those that do run at once on threads.
+          for (unsigned skip = 0; skip < workers; ++skip) {
+            detail::Shares shares(count, workers, most, order);
+            std::vector<std::atomic<int>> times(count);
+            std::vector<std::thread> threads;
+            for (unsigned w = 0; w < workers; ++w)
+              if (w != skip || workers == 1)
+                threads.emplace_back([&, w] { shares.run(w, [&](uint64_t i) { times[i].fetch_add(1); }); });
+            for (std::thread& t : threads) t.join();
+            for (uint64_t i = 0; i < count; ++i)
+              ASSERT_EQ(times[i].load(), 1) << "item " << i << " of " << count << ", " << workers << " workers, most "
+                                            << most << ", order " << int(order) << ", worker " << skip << " absent";
+          }
+        }
 }
 
 }  // namespace

@@ -125,14 +125,15 @@ Status render_stages(const Scene& scene, const Camera& camera, const RenderOptio
   // More workers than runs only costs thread starts.
   threads = unsigned(std::min<uint64_t>(threads, run_count));
 
-  // Tiles are handed out in home shares (workers.hpp): frame after frame a
-  // worker renders mostly the same bands, which stay in its core's caches.
+  // Tiles are handed out in home shares (workers.hpp), partners working
+  // towards each other: frame after frame a worker renders mostly the same
+  // bands, which stay in its core's caches, in one stretch of the image.
   // Every pixel is computed by the same code whichever thread takes its
   // tile, so the image does not depend on the thread count or the order.
   std::optional<detail::Shares> shares;
   std::vector<uint64_t> shadow_rays;
   try {
-    shares.emplace(tile_count, threads, run);
+    shares.emplace(tile_count, threads, run, detail::ShareOrder::Towards);
     shadow_rays.assign(threads, 0);
   } catch (const std::bad_alloc&) {
     return {StatusCode::OutOfMemory, "render: out of memory for the workers' shares"};

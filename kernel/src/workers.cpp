@@ -180,8 +180,8 @@ void run_own_threads(unsigned threads, const std::function<void(unsigned)>& work
 
 }  // namespace
 
-Shares::Shares(uint64_t count, unsigned workers, uint64_t most)
-    : ranges_(new Range[workers]), workers_(workers), most_(most) {
+Shares::Shares(uint64_t count, unsigned workers, uint64_t most, ShareOrder order)
+    : ranges_(new Range[workers]), workers_(workers), most_(most), order_(order) {
   // Shares differ by at most one item, the larger first.
   const uint64_t each = count / workers, extra = count % workers;
   uint64_t begin = 0;

@@ -24,23 +24,30 @@ namespace raypack::detail {
 /// makes a new pool (the parent's threads do not exist there).
 void run_workers(unsigned threads, const std::function<void(unsigned)>& work);
 
+/// The order in which the workers of Shares take items (see there).
+enum class ShareOrder {
+  /// Every worker takes its own share from the front, then helps with the
+  /// others' shares from their back.
+  Forward,
+  /// Workers go in pairs, 2k and 2k + 1, towards each other: 2k takes its
+  /// own share from the front and then its partner's from the front, 2k + 1
+  /// its own from the back and then its partner's from the back; then each
+  /// helps the other shares from their back. The two meet at one point,
+  /// wherever that falls, so what each writes stays one contiguous stretch.
+  /// For a framebuffer written in tiles: where two cores' stretches touch,
+  /// each core's prefetching reaches into the other's lines and the cores
+  /// take them from each other, which costs a frame more than a few short
+  /// runs at the end do. (Forward cuts it into three stretches, as the
+  /// helper starts from its partner's back.)
+  Towards,
+};
+
 /// Items [0, count) handed to `workers` workers, each with a home share of
-/// contiguous items. Calls with the same count and workers give a worker
-/// mostly the same items each time, so what it writes (a band of the
-/// framebuffer, a chunk of hits) stays in its core's caches instead of
-/// moving to the other core's every frame; every item is still done when
-/// some worker never comes (run_workers).
-///
-/// Workers go in pairs, 2k and 2k + 1, towards each other: 2k takes its own
-/// share from the front and then its partner's from the front, 2k + 1 its
-/// own from the back and then its partner's from the back; then each helps
-/// the other shares from their back. So the two meet at one point, wherever
-/// that falls: what each writes stays one contiguous stretch. Where two
-/// cores' stretches touch, each core's prefetching reaches into the other's
-/// lines and the cores take them from each other, which costs a frame more
-/// than a few short runs at the end would: a worker that ran its own share
-/// front to back and then helped its partner from the back would cut the
-/// framebuffer into three stretches.
+/// contiguous items, taken in `order`. Calls with the same count and
+/// workers give a worker mostly the same items each time, so what it
+/// writes (a band of the framebuffer, a chunk of hits) stays in its core's
+/// caches instead of moving to the other core's every frame; every item is
+/// still done when some worker never comes (run_workers).
 ///
 /// A take hands out up to `most` items at once, but never more than a
 /// 2 x workers-th of what its share has left: whole runs (a band of tiles)
@@ -51,18 +58,19 @@ class Shares {
  public:
   /// count < 2^32 (a render's tiles, a stream's chunks); workers >= 1;
   /// most >= 1. Throws std::bad_alloc.
-  Shares(uint64_t count, unsigned workers, uint64_t most = 1);
+  Shares(uint64_t count, unsigned workers, uint64_t most = 1, ShareOrder order = ShareOrder::Forward);
   /// Worker w's part: calls work(i) for each item it gets.
   template <class Work>
   void run(unsigned w, Work&& work) {
-    const bool front = w % 2 == 0;
-    const unsigned partner = w ^ 1u;
+    const bool towards = order_ == ShareOrder::Towards;
+    const bool front = !towards || w % 2 == 0;
+    // Towards: the partner's share next, from the same end.
+    const unsigned partner = towards && (w ^ 1u) < workers_ ? w ^ 1u : w;
     uint64_t first, end;
     while (take(w, front, &first, &end))
       for (uint64_t i = first; i < end; ++i) work(i);
-    if (partner < workers_)
-      while (take(partner, front, &first, &end))
-        for (uint64_t i = first; i < end; ++i) work(i);
+    while (partner != w && take(partner, front, &first, &end))
+      for (uint64_t i = first; i < end; ++i) work(i);
     for (unsigned k = 1; k < workers_; ++k) {
       const unsigned s = (w + k) % workers_;
       if (s == partner) continue;
@@ -84,6 +92,7 @@ class Shares {
   std::unique_ptr<Range[]> ranges_;
   unsigned workers_;
   uint64_t most_;
+  ShareOrder order_;
 };
 
 /// The most workers a call gets: four a core (more only adds switching), at
