@@ -7,6 +7,8 @@
 // edge blocks still take).
 #pragma once
 
+#include <cstring>
+
 #include "camera_rays.hpp"
 #include "tile_rect.hpp"
 
@@ -59,6 +61,31 @@ inline bool store_block_vector(const Vec3<xsimd::batch<float, A>>& color, const 
     return true;
   } else {
     return false;
+  }
+}
+
+/// IsaKernels::fill_background: 16 pixels (48 floats, r g b r g b ...) from
+/// registers at a time, the rest of a row pixel by pixel.
+template <class Lane>
+void fill_background(float* rgb, uint32_t width, const detail::TileRect& rect, const float background[3]) {
+  constexpr std::size_t kRun = 16 * 3;
+  alignas(64) float pattern[kRun];
+  for (std::size_t k = 0; k < kRun; ++k) pattern[k] = background[k % 3];
+  const uint32_t runs = (rect.x1 - rect.x0) / 16;
+  for (uint32_t y = rect.y0; y < rect.y1; ++y) {
+    float* out = rgb + (std::size_t(y) * width + rect.x0) * 3;
+    if constexpr (kWidth<Lane> > 1) {
+      constexpr std::size_t kLanes = kRun / kWidth<Lane>;
+      static_assert(kRun % kWidth<Lane> == 0, "16 pixels are whole vectors");
+      Lane p[kLanes];
+      for (std::size_t j = 0; j < kLanes; ++j) p[j] = Lane::load_aligned(pattern + j * kWidth<Lane>);
+      for (uint32_t i = 0; i < runs; ++i, out += kRun)
+        for (std::size_t j = 0; j < kLanes; ++j) p[j].store_unaligned(out + j * kWidth<Lane>);
+    } else {
+      for (uint32_t i = 0; i < runs; ++i, out += kRun) std::memcpy(out, pattern, sizeof(pattern));
+    }
+    for (uint32_t x = rect.x0 + runs * 16; x < rect.x1; ++x, out += 3)
+      out[0] = background[0], out[1] = background[1], out[2] = background[2];
   }
 }
 

@@ -138,15 +138,37 @@ Status render_stages(const Scene& scene, const Camera& camera, const RenderOptio
   } catch (const std::bad_alloc&) {
     return {StatusCode::OutOfMemory, "render: out of memory for the workers' shares"};
   }
+  // Tiles no sphere reaches are left to the worker, which fills each
+  // stretch of them along a band row by row (fill_background): written tile
+  // by tile, the background costs about half as much again, and scales worse
+  // over cores. The profile's cut renders (last < Store) write none.
+  const bool fills = last == RenderStage::Store;
   auto worker = [&](unsigned w) {
     uint64_t local = 0;  // one write to the shared counts at the end, for the same reason
+    uint64_t sky_first = 0, sky_count = 0;  // consecutive background tiles of one band, not yet written
+    auto fill_sky = [&] {
+      if (sky_count == 0) return;
+      const uint32_t tx = uint32_t(sky_first % tiles_x), ty = uint32_t(sky_first / tiles_x);
+      const detail::TileRect rect{tx * detail::kTileSize, ty * detail::kTileSize,
+                                  std::min<uint32_t>(frame.width, uint32_t(tx + sky_count) * detail::kTileSize),
+                                  std::min(frame.height, (ty + 1) * detail::kTileSize)};
+      k.fill_background(rgb, frame.width, rect, view.background);
+      sky_count = 0;
+    };
     shares->run(w, [&](uint64_t t) {
       const uint32_t tx = uint32_t(t % tiles_x), ty = uint32_t(t / tiles_x);
       const detail::TileRect tile{tx * detail::kTileSize, ty * detail::kTileSize,
                                   std::min(frame.width, (tx + 1) * detail::kTileSize),
                                   std::min(frame.height, (ty + 1) * detail::kTileSize)};
-      render_tile(view, frame, settings, tile, rgb, &local);
+      if (!render_tile(view, frame, settings, tile, rgb, &local) || !fills) return;
+      if (sky_count != 0 && t == sky_first + sky_count && tx != 0) {
+        ++sky_count;  // the stretch goes on along the band
+        return;
+      }
+      fill_sky();
+      sky_first = t, sky_count = 1;
     });
+    fill_sky();
     shadow_rays[w] = local;
   };
   const auto start = std::chrono::steady_clock::now();

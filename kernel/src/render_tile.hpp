@@ -284,8 +284,10 @@ inline TilePath tile_path(const detail::SceneView& scene, const detail::CameraFr
   return casts ? TilePath::Casting : TilePath::Listed;
 }
 
+/// IsaKernels::render_tile: true, having written nothing, for a tile no
+/// sphere reaches (its caller fills the background).
 template <class Method, class Lane, RenderStage kLast = RenderStage::Store>
-inline void render_tile(const detail::SceneView& scene, const detail::CameraFrame& cam,
+inline bool render_tile(const detail::SceneView& scene, const detail::CameraFrame& cam,
                         const detail::RenderSettings& settings, const detail::TileRect& tile,
                         float* rgb, uint64_t* shadow_rays) {
   using Block = PacketBlock<Lane>;
@@ -294,23 +296,14 @@ inline void render_tile(const detail::SceneView& scene, const detail::CameraFram
   uint32_t listed_count = 0;
   TileScene tile_scene;
   const TilePath path = tile_path<Method, Lane>(scene, cam, settings, tile, listed, listed_count, tile_scene);
-  if (path == TilePath::Background) {
-    if constexpr (runs(kLast, RenderStage::Store)) {
-      for (uint32_t y = tile.y0; y < tile.y1; ++y) {
-        float* out = rgb + (std::size_t(y) * cam.width + tile.x0) * 3;
-        for (uint32_t x = tile.x0; x < tile.x1; ++x, out += 3)
-          out[0] = scene.background[0], out[1] = scene.background[1], out[2] = scene.background[2];
-      }
-    }
-    return;
-  }
+  if (path == TilePath::Background) return true;
   if constexpr (!runs(kLast, RenderStage::CameraRays)) {
     keep_cut(cam, tile, float(listed_count), rgb);
-    return;
+    return false;
   }
   if (path == TilePath::Casting) {
     render_tile_casting<Method, Lane, kLast>(scene, cam, settings, tile, listed, listed_count, rgb, shadow_rays);
-    return;
+    return false;
   }
   Lane cut_sum(0.f);
   double shadow_count = 0.0;
@@ -342,6 +335,7 @@ inline void render_tile(const detail::SceneView& scene, const detail::CameraFram
   }
   if constexpr (!runs(kLast, RenderStage::Store)) keep_cut(cam, tile, reduce_add(cut_sum), rgb);
   *shadow_rays += uint64_t(shadow_count);
+  return false;
 }
 
 }  // namespace raypack::RAYPACK_ISA

@@ -25,12 +25,14 @@ inline void with_method(Method method, Fn&& fn) {
 }
 
 template <class Lane>
-void render_tile_entry(const detail::SceneView& scene, const detail::CameraFrame& cam,
+bool render_tile_entry(const detail::SceneView& scene, const detail::CameraFrame& cam,
                        const detail::RenderSettings& settings, const detail::TileRect& tile,
                        float* rgb, uint64_t* shadow_rays) {
+  bool background = false;
   with_method(settings.method, [&](auto m) {
-    render_tile<decltype(m), Lane>(scene, cam, settings, tile, rgb, shadow_rays);
+    background = render_tile<decltype(m), Lane>(scene, cam, settings, tile, rgb, shadow_rays);
   });
+  return background;
 }
 
 template <class Lane>
@@ -51,7 +53,7 @@ void occluded_entry(const detail::SceneView& scene, Method method, bool one_orig
 
 template <class Lane>
 const detail::IsaKernels& kernel_table(Isa isa) {
-  static const detail::IsaKernels table = {isa, unsigned(kWidth<Lane>), &render_tile_entry<Lane>,
+  static const detail::IsaKernels table = {isa, unsigned(kWidth<Lane>), &render_tile_entry<Lane>, &fill_background<Lane>,
                                            &intersect_entry<Lane>, &first_invalid_ray<Lane>,
                                            &occluded_entry<Lane>};
   return table;

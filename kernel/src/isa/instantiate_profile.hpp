@@ -9,12 +9,14 @@
 namespace raypack::RAYPACK_ISA {
 
 template <class Lane, RenderStage kLast>
-void render_tile_cut_entry(const detail::SceneView& scene, const detail::CameraFrame& cam,
+bool render_tile_cut_entry(const detail::SceneView& scene, const detail::CameraFrame& cam,
                            const detail::RenderSettings& settings, const detail::TileRect& tile, float* rgb,
                            uint64_t* shadow_rays) {
+  bool background = false;
   with_method(settings.method, [&](auto m) {
-    render_tile<decltype(m), Lane, kLast>(scene, cam, settings, tile, rgb, shadow_rays);
+    background = render_tile<decltype(m), Lane, kLast>(scene, cam, settings, tile, rgb, shadow_rays);
   });
+  return background;
 }
 
 template <class Lane>

@@ -16,10 +16,17 @@ struct IsaKernels {
   Isa isa;
   unsigned width;  ///< lanes per packet
   /// Renders the pixels of `tile` into `rgb` (whole image, 3 floats a pixel);
-  /// adds the occlusion rays it cast to *shadow_rays.
-  void (*render_tile)(const SceneView& scene, const CameraFrame& camera,
+  /// adds the occlusion rays it cast to *shadow_rays. Returns true, having
+  /// written nothing, for a tile that no sphere reaches: the caller fills
+  /// it with fill_background, a stretch of such tiles at a time.
+  bool (*render_tile)(const SceneView& scene, const CameraFrame& camera,
                       const RenderSettings& settings, const TileRect& tile, float* rgb,
                       uint64_t* shadow_rays);
+  /// Writes the background into the pixels of `rect` of `rgb` (an image
+  /// `width` pixels wide), a row at a time with the path's widest stores:
+  /// in row order, which a core writes faster than tile by tile, and which
+  /// scales better over cores (raypack_bench's floor family).
+  void (*fill_background)(float* rgb, uint32_t width, const TileRect& rect, const float background[3]);
   /// Nearest hits of rays [begin, end) of a validated stream; `one_origin`:
   /// the stream's rays all start at one origin, and `shared` is null or the
   /// spheres seen from it (brute force).

@@ -10,7 +10,7 @@
 namespace raypack::detail {
 
 /// The same signature as IsaKernels::render_tile.
-using RenderTileFn = void (*)(const SceneView& scene, const CameraFrame& camera, const RenderSettings& settings,
+using RenderTileFn = bool (*)(const SceneView& scene, const CameraFrame& camera, const RenderSettings& settings,
                               const TileRect& tile, float* rgb, uint64_t* shadow_rays);
 
 struct ProfileKernels {
