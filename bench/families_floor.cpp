@@ -6,10 +6,10 @@
 //   rows of 192 bytes one image row apart;
 // - row-order: the same bytes, an image row at a time.
 // On N threads each thread writes a contiguous 1/N of the bands every frame,
-// as the renderer's home shares do (kernel/src/workers.hpp). No render can
-// write its image faster than tile-order does, nor scale over cores better:
-// the rows are the memory system's part of a frame's cycle budget
-// (docs/profiling.md).
+// as the renderer's home shares do (kernel/src/workers.hpp). A render
+// writes its tiles with spheres in tile order and fills its sky in row
+// order (kernel/src/render.cpp): the rows are the memory system's part of a
+// frame's cycle budget (docs/profiling.md).
 #include <cstring>
 #include <string>
 #include <vector>
