@@ -51,7 +51,8 @@ void bm_store(benchmark::State& state, Order order) {
   }
   const double bytes = double(last - first) * kTile * double(pitch) * sizeof(float);
   state.SetBytesProcessed(int64_t(double(state.iterations()) * bytes));
-  state.counters["image_bytes"] = benchmark::Counter(double(pitch) * kHeight * sizeof(float), benchmark::Counter::kAvgThreads);
+  const double image_bytes = double(pitch) * kHeight * sizeof(float);
+  state.counters["image_bytes"] = benchmark::Counter(image_bytes, benchmark::Counter::kAvgThreads);
   if (state.thread_index() == 0) {
     delete image;
     image = nullptr;
@@ -66,7 +67,8 @@ void register_floor_families() {
     for (unsigned threads : suite().thread_counts) {
       // Google Benchmark's threads (it adds the threads:N part of the name):
       // they start once per run, so no thread start is timed.
-      const std::string name = "floor/store/" + std::string(order == Order::Tile ? "tile-order" : "row-order") + "/" + image;
+      const std::string variant = order == Order::Tile ? "tile-order" : "row-order";
+      const std::string name = "floor/store/" + variant + "/" + image;
       timing(benchmark::RegisterBenchmark(name.c_str(), bm_store, order), threads)->Threads(int(threads));
     }
 }

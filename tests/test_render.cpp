@@ -106,6 +106,25 @@ TEST_P(RenderTest, FiftyLightsMatchReference) {
   compare_with_reference(desc, sized(desc.camera, 64, 48), options());
 }
 
+// The workers fill the tiles no sphere reaches, a stretch of a band at a
+// time: spheres with sky between and around them, an image whose sides are
+// no multiple of the tile, and thread counts that split the bands unevenly
+// all match the reference (the image starts as -1 everywhere).
+TEST_P(RenderTest, SkyAroundSpheresMatchesReferenceOnAnyThreadCount) {
+  tools::SceneDesc desc;
+  desc.spheres = {sphere_at(-3.f, 0.5f, -10.f, 0.8f), sphere_at(0.f, -0.4f, -9.f, 1.f), sphere_at(2.5f, 1.f, -11.f, 0.6f)};
+  desc.lights = {light_along(-1.f, -1.f, -1.f)};
+  desc.background[0] = 0.3f, desc.background[1] = 0.6f, desc.background[2] = 0.9f;
+  Camera camera;  // at the origin looking down -z
+  camera.vfov_deg = 40.f;
+  for (unsigned threads : {1u, 2u, 3u, 5u}) {
+    SCOPED_TRACE("threads " + std::to_string(threads));
+    RenderOptions o = options();
+    o.threads = threads;
+    compare_with_reference(desc, sized(camera, 141, 67), o);
+  }
+}
+
 TEST_P(RenderTest, RandomSceneMatchesReference) {
   const tools::SceneDesc desc = tools::random_scene(64, 3);
   compare_with_reference(desc, sized(desc.camera, 80, 60), options());

@@ -149,6 +149,12 @@ TEST(Shares, TakesShrinkAsAShareRunsOut) {
   // [18, 20), [16, 18), then single items; each take's items in order.
   EXPECT_THAT(taken_in_turn(20, 2, {1}, 4, detail::ShareOrder::Towards)[1],
               ::testing::ElementsAre(18, 19, 16, 17, 15, 14, 13, 12, 11, 10, 8, 9, 6, 7, 5, 4, 3, 2, 1, 0));
+  // Where a quarter of what is left is more than `most`, a take is `most`:
+  // 100 items, 2 workers, at most 4; worker 1's share [50, 100) from the back.
+  const auto capped = taken_in_turn(100, 2, {1}, 4, detail::ShareOrder::Towards)[1];
+  ASSERT_GE(capped.size(), 8u);
+  EXPECT_THAT(std::vector<uint64_t>(capped.begin(), capped.begin() + 8),
+              ::testing::ElementsAre(96, 97, 98, 99, 92, 93, 94, 95));
   // One worker, at most 10 a take (and at most half of what is left): every
   // item once, in order.
   const auto alone = taken_in_turn(100, 1, {0}, 10)[0];
@@ -176,7 +182,8 @@ TEST(Shares, PartnersMeetAtOnePointWhateverTheTiming) {
     uint64_t meet = 0;
     while (meet < 96 && by[meet].load() == 1) ++meet;
     for (uint64_t i = meet; i < 96; ++i)
-      ASSERT_EQ(by[i].load(), 2) << "round " << round << ": item " << i << " after worker 0's stretch [0, " << meet << ")";
+      ASSERT_EQ(by[i].load(), 2) << "round " << round << ": item " << i << " after worker 0's stretch [0, " << meet
+                                 << ")";
   }
 }
 

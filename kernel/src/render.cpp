@@ -1,5 +1,6 @@
 // The renderer: validates the camera, cuts the image into tiles and hands them
-// to the worker pool (workers.hpp); each tile runs the chosen ISA's tile kernel.
+// to the worker pool (workers.hpp); each tile runs the chosen ISA's tile
+// kernel, and the workers fill the tiles no sphere reaches with the background.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -111,19 +112,18 @@ Status render_stages(const Scene& scene, const Camera& camera, const RenderOptio
   const uint64_t tile_count = uint64_t(tiles_x) * tiles_y;
   unsigned threads = options.threads != 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
   threads = std::min(threads, detail::max_workers());
-  // Workers take runs of consecutive tiles (row-major): a whole band of tiles
-  // when there are bands enough for 8 runs a thread. Threads that write into
-  // one cache line slow each other down, and single 16x16 tiles handed out
-  // in turn would share a line of the framebuffer with their neighbours at
-  // every row. Near the end of a share the runs get shorter (workers.hpp),
-  // down to single tiles: bands can differ in cost many times over (sky
-  // against a crowd of spheres), and a worker still in a costly band while
-  // the others are done would hold up the whole frame.
+  // Workers take runs of consecutive tiles (row-major), at most a whole band
+  // of tiles when there are bands enough for 8 runs a thread. Threads that
+  // write into one cache line slow each other down, and single 16x16 tiles
+  // handed out in turn would share a line of the framebuffer with their
+  // neighbours at every row. Only near the end of a share do the runs get
+  // shorter (workers.hpp), down to single tiles: bands can differ in cost
+  // many times over (sky against a crowd of spheres), and a worker still in
+  // a costly band while the others are done would hold up the whole frame.
   const uint64_t runs_wanted = uint64_t(threads) * 8;
-  const uint64_t run = tiles_y >= runs_wanted ? tiles_x : std::max<uint64_t>(1, tile_count / runs_wanted);
-  const uint64_t run_count = (tile_count + run - 1) / run;
-  // More workers than runs only costs thread starts.
-  threads = unsigned(std::min<uint64_t>(threads, run_count));
+  const uint64_t longest_run = tiles_y >= runs_wanted ? tiles_x : std::max<uint64_t>(1, tile_count / runs_wanted);
+  // More workers than runs of that length only costs thread starts.
+  threads = unsigned(std::min<uint64_t>(threads, (tile_count + longest_run - 1) / longest_run));
 
   // Tiles are handed out in home shares (workers.hpp), partners working
   // towards each other: frame after frame a worker renders mostly the same
@@ -133,42 +133,50 @@ Status render_stages(const Scene& scene, const Camera& camera, const RenderOptio
   std::optional<detail::Shares> shares;
   std::vector<uint64_t> shadow_rays;
   try {
-    shares.emplace(tile_count, threads, run, detail::ShareOrder::Towards);
+    shares.emplace(tile_count, threads, longest_run, detail::ShareOrder::Towards);
     shadow_rays.assign(threads, 0);
   } catch (const std::bad_alloc&) {
     return {StatusCode::OutOfMemory, "render: out of memory for the workers' shares"};
   }
-  // Tiles no sphere reaches are left to the worker, which fills each
-  // stretch of them along a band row by row (fill_background): written tile
-  // by tile, the background costs about half as much again, and scales worse
-  // over cores. The profile's cut renders (last < Store) write none.
+  // Tiles no sphere reaches (render_tile returns true and writes nothing)
+  // are left to the worker, which fills each stretch of them along a band
+  // row by row (fill_background): the image's rows are far apart, and row
+  // order is the cheaper way to write them and the one that scales over
+  // cores (raypack_bench's floor family measures both orders). A stretch
+  // grows only with tiles taken in ascending order; a worker taking from the
+  // back (ShareOrder::Towards) still fills a whole band at once for each
+  // band-long take. The profile's cut renders (last < Store) fill nothing.
   const bool fills = last == RenderStage::Store;
   auto worker = [&](unsigned w) {
-    uint64_t local = 0;  // one write to the shared counts at the end, for the same reason
-    uint64_t sky_first = 0, sky_count = 0;  // consecutive background tiles of one band, not yet written
-    auto fill_sky = [&] {
-      if (sky_count == 0) return;
-      const uint32_t tx = uint32_t(sky_first % tiles_x), ty = uint32_t(sky_first / tiles_x);
+    // The occlusion rays, counted locally and written to the shared counts
+    // once at the end: threads that write into one cache line slow each
+    // other down.
+    uint64_t local = 0;
+    uint64_t background_first = 0, background_tiles = 0;  // a stretch of one band not yet filled
+    auto fill_stretch = [&] {
+      if (background_tiles == 0) return;
+      const uint32_t tx = uint32_t(background_first % tiles_x), ty = uint32_t(background_first / tiles_x);
       const detail::TileRect rect{tx * detail::kTileSize, ty * detail::kTileSize,
-                                  std::min<uint32_t>(frame.width, uint32_t(tx + sky_count) * detail::kTileSize),
+                                  std::min<uint32_t>(frame.width, uint32_t(tx + background_tiles) * detail::kTileSize),
                                   std::min(frame.height, (ty + 1) * detail::kTileSize)};
       k.fill_background(rgb, frame.width, rect, view.background);
-      sky_count = 0;
+      background_tiles = 0;
     };
     shares->run(w, [&](uint64_t t) {
       const uint32_t tx = uint32_t(t % tiles_x), ty = uint32_t(t / tiles_x);
       const detail::TileRect tile{tx * detail::kTileSize, ty * detail::kTileSize,
                                   std::min(frame.width, (tx + 1) * detail::kTileSize),
                                   std::min(frame.height, (ty + 1) * detail::kTileSize)};
-      if (!render_tile(view, frame, settings, tile, rgb, &local) || !fills) return;
-      if (sky_count != 0 && t == sky_first + sky_count && tx != 0) {
-        ++sky_count;  // the stretch goes on along the band
+      const bool background = render_tile(view, frame, settings, tile, rgb, &local);
+      if (!background || !fills) return;
+      if (background_tiles != 0 && t == background_first + background_tiles && tx != 0) {
+        ++background_tiles;  // the stretch goes on along the band
         return;
       }
-      fill_sky();
-      sky_first = t, sky_count = 1;
+      fill_stretch();
+      background_first = t, background_tiles = 1;
     });
-    fill_sky();
+    fill_stretch();
     shadow_rays[w] = local;
   };
   const auto start = std::chrono::steady_clock::now();

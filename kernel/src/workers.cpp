@@ -181,7 +181,7 @@ void run_own_threads(unsigned threads, const std::function<void(unsigned)>& work
 }  // namespace
 
 Shares::Shares(uint64_t count, unsigned workers, uint64_t most, ShareOrder order)
-    : ranges_(new Range[workers]), workers_(workers), most_(most), order_(order) {
+    : ranges_(new Range[workers]), workers_(workers), most_(std::max<uint64_t>(1, most)), order_(order) {
   // Shares differ by at most one item, the larger first.
   const uint64_t each = count / workers, extra = count % workers;
   uint64_t begin = 0;

@@ -24,7 +24,8 @@ namespace raypack::detail {
 /// makes a new pool (the parent's threads do not exist there).
 void run_workers(unsigned threads, const std::function<void(unsigned)>& work);
 
-/// The order in which the workers of Shares take items (see there).
+/// The order in which the workers of Shares take items (see there). Each
+/// take's items are handed out in ascending order either way.
 enum class ShareOrder {
   /// Every worker takes its own share from the front, then helps with the
   /// others' shares from their back.
@@ -36,9 +37,8 @@ enum class ShareOrder {
   /// wherever that falls, so what each writes stays one contiguous stretch.
   /// For a framebuffer written in tiles: where two cores' stretches touch,
   /// each core's prefetching reaches into the other's lines and the cores
-  /// take them from each other, which costs a frame more than a few short
-  /// runs at the end do. (Forward cuts it into three stretches, as the
-  /// helper starts from its partner's back.)
+  /// take them from each other (Forward cuts the image into three
+  /// stretches, as the helper starts from its partner's back).
   Towards,
 };
 
@@ -56,8 +56,8 @@ enum class ShareOrder {
 /// left to take.
 class Shares {
  public:
-  /// count < 2^32 (a render's tiles, a stream's chunks); workers >= 1;
-  /// most >= 1. Throws std::bad_alloc.
+  /// count < 2^32 (a render's tiles, a stream's chunks); workers >= 1; most
+  /// is at least 1 (0 counts as 1). Throws std::bad_alloc.
   Shares(uint64_t count, unsigned workers, uint64_t most = 1, ShareOrder order = ShareOrder::Forward);
   /// Worker w's part: calls work(i) for each item it gets.
   template <class Work>

@@ -53,8 +53,12 @@ void occluded_entry(const detail::SceneView& scene, Method method, bool one_orig
 
 template <class Lane>
 const detail::IsaKernels& kernel_table(Isa isa) {
-  static const detail::IsaKernels table = {isa, unsigned(kWidth<Lane>), &render_tile_entry<Lane>, &fill_background<Lane>,
-                                           &intersect_entry<Lane>, &first_invalid_ray<Lane>,
+  static const detail::IsaKernels table = {isa,
+                                           unsigned(kWidth<Lane>),
+                                           &render_tile_entry<Lane>,
+                                           &fill_background<Lane>,
+                                           &intersect_entry<Lane>,
+                                           &first_invalid_ray<Lane>,
                                            &occluded_entry<Lane>};
   return table;
 }

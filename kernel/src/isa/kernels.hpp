@@ -23,9 +23,8 @@ struct IsaKernels {
                       const RenderSettings& settings, const TileRect& tile, float* rgb,
                       uint64_t* shadow_rays);
   /// Writes the background into the pixels of `rect` of `rgb` (an image
-  /// `width` pixels wide), a row at a time with the path's widest stores:
-  /// in row order, which a core writes faster than tile by tile, and which
-  /// scales better over cores (raypack_bench's floor family).
+  /// `width` pixels wide), a row at a time with the path's widest stores
+  /// (render.cpp says why row by row).
   void (*fill_background)(float* rgb, uint32_t width, const TileRect& rect, const float background[3]);
   /// Nearest hits of rays [begin, end) of a validated stream; `one_origin`:
   /// the stream's rays all start at one origin, and `shared` is null or the
