@@ -34,18 +34,28 @@ def sphere_count(scene):
     return int(n) if n.isdigit() else None
 
 
+def run_entries(data):
+    """The entries that stand for each run: its median when the run was repeated, else its
+    iteration; failed entries are kept (they carry the reason)."""
+    benchmarks = data.get("benchmarks", [])
+    has_median = any(b.get("aggregate_name") == "median" for b in benchmarks)
+    for b in benchmarks:
+        if b.get("error_occurred"):
+            yield b
+        elif b.get("run_type") == "aggregate":
+            if b.get("aggregate_name") == "median":
+                yield b
+        elif not has_median:
+            yield b
+
+
 def load(path):
     """Returns (context, results, skipped): results[(family, scene, threads)][path] = entry."""
     with open(path) as f:
         data = json.load(f)
-    has_median = any(b.get("aggregate_name") == "median" for b in data.get("benchmarks", []))
     results = defaultdict(dict)
     skipped = []
-    for b in data.get("benchmarks", []):
-        if has_median and b.get("run_type") == "iteration" and not b.get("error_occurred"):
-            continue
-        if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
-            continue
+    for b in run_entries(data):
         parts = b.get("run_name", b["name"]).split("/")
         if len(parts) < 5 or not parts[4].startswith("threads:"):
             continue
@@ -164,13 +174,10 @@ def floor_rows(path):
     at once) takes the reported time times the threads."""
     with open(path) as f:
         data = json.load(f)
-    has_median = any(b.get("aggregate_name") == "median" for b in data.get("benchmarks", []))
     frames = {}
-    for b in data.get("benchmarks", []):
+    for b in run_entries(data):
         name = b.get("run_name", b["name"])
         if not name.startswith("floor/") or b.get("error_occurred"):
-            continue
-        if (b.get("aggregate_name") == "median") != has_median:
             continue
         parts = name.split("/")
         threads = int(next(p for p in parts if p.startswith("threads:")).split(":")[1])

@@ -66,17 +66,14 @@ class Shares {
     const bool front = !towards || w % 2 == 0;
     // Towards: the partner's share next, from the same end.
     const unsigned partner = towards && (w ^ 1u) < workers_ ? w ^ 1u : w;
-    uint64_t first, end;
-    while (take(w, front, &first, &end))
-      for (uint64_t i = first; i < end; ++i) work(i);
-    while (partner != w && take(partner, front, &first, &end))
-      for (uint64_t i = first; i < end; ++i) work(i);
-    for (unsigned k = 1; k < workers_; ++k) {
-      const unsigned s = (w + k) % workers_;
-      if (s == partner) continue;
-      while (take(s, false, &first, &end))
+    auto drain = [&](unsigned s, bool from_front) {
+      for (uint64_t first, end; take(s, from_front, &first, &end);)
         for (uint64_t i = first; i < end; ++i) work(i);
-    }
+    };
+    drain(w, front);
+    if (partner != w) drain(partner, front);
+    for (unsigned k = 1; k < workers_; ++k)
+      if ((w + k) % workers_ != partner) drain((w + k) % workers_, false);
   }
 
  private:
