@@ -14,7 +14,9 @@
 #include <thread>
 #include <vector>
 
+#include "scene.hpp"
 #include "test_support.hpp"
+#include "tile_balance.hpp"
 #include "workers.hpp"
 
 namespace raypack::testing {
@@ -185,6 +187,56 @@ TEST(Shares, PartnersMeetAtOnePointWhateverTheTiming) {
       ASSERT_EQ(by[i].load(), 2) << "round " << round << ": item " << i << " after worker 0's stretch [0, " << meet
                                  << ")";
   }
+}
+
+TEST(Shares, SharesTakeTheSizesGivenWhereTheyAddUp) {
+  // 10 items, shares of 3 and 7: worker 1 alone takes its own [3, 10) from
+  // the front, then worker 0's from the back.
+  const uint64_t sizes[2] = {3, 7};
+  detail::Shares forward(10, 2, 1, detail::ShareOrder::Forward, sizes);
+  std::vector<uint64_t> got;
+  forward.run(1, [&](uint64_t i) { got.push_back(i); });
+  EXPECT_THAT(got, ::testing::ElementsAre(3, 4, 5, 6, 7, 8, 9, 2, 1, 0));
+  // Towards, 40 items in shares of 10 and 30, at most 8 a take: worker 1's
+  // first take is a quarter of its 30, from the back, [33, 40), and the
+  // next a quarter of the 23 left, [28, 33).
+  const uint64_t towards_sizes[2] = {10, 30};
+  detail::Shares towards(40, 2, 8, detail::ShareOrder::Towards, towards_sizes);
+  got.clear();
+  towards.run(1, [&](uint64_t i) { got.push_back(i); });
+  ASSERT_GE(got.size(), 8u);
+  EXPECT_THAT(std::vector<uint64_t>(got.begin(), got.begin() + 8), ::testing::ElementsAre(33, 34, 35, 36, 37, 38, 39, 28));
+  // Sizes that do not add up to the count give even shares: [0, 5), [5, 10).
+  const uint64_t wrong[2] = {3, 8};
+  detail::Shares even(10, 2, 1, detail::ShareOrder::Forward, wrong);
+  got.clear();
+  even.run(1, [&](uint64_t i) { got.push_back(i); });
+  EXPECT_THAT(got, ::testing::ElementsAre(5, 6, 7, 8, 9, 4, 3, 2, 1, 0));
+}
+
+TEST(TileBalance, GivesTheLastFrameOfTheSameShapeOnly) {
+  detail::TileBalance balance;
+  EXPECT_TRUE(balance.shares_for(100, 2, 7).empty()) << "no frame yet";
+  balance.remember(100, 7, {30, 70});
+  EXPECT_THAT(balance.shares_for(100, 2, 7), ::testing::ElementsAre(30, 70));
+  EXPECT_TRUE(balance.shares_for(101, 2, 7).empty()) << "another tile count";
+  EXPECT_TRUE(balance.shares_for(100, 3, 7).empty()) << "other workers";
+  EXPECT_TRUE(balance.shares_for(100, 2, 8).empty()) << "other options";
+  balance.remember(100, 7, {0, 100});  // worker 0 never came
+  EXPECT_TRUE(balance.shares_for(100, 2, 7).empty()) << "a worker with no tiles";
+}
+
+TEST_F(WorkerPool, ARenderRemembersWhereItsWorkersMet) {
+  // After a two-thread frame the scene holds the tiles each worker
+  // rendered, adding up to the frame's tiles; the next frames start their
+  // shares there and still give the one-thread image.
+  ASSERT_TRUE(same_as_one_thread(2));
+  uint64_t tiles = 0;
+  const std::vector<uint64_t> rendered = scene_.data().tile_balance.last(&tiles);
+  EXPECT_EQ(tiles, uint64_t((camera_.width + 15) / 16) * ((camera_.height + 15) / 16));
+  ASSERT_EQ(rendered.size(), 2u);
+  EXPECT_EQ(rendered[0] + rendered[1], tiles);
+  for (int frame = 0; frame < 5; ++frame) EXPECT_TRUE(same_as_one_thread(2)) << "frame " << frame;
 }
 
 TEST(Shares, EveryItemOnceWhicheverWorkersComeAndWhenever) {

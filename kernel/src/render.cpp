@@ -130,11 +130,21 @@ Status render_stages(const Scene& scene, const Camera& camera, const RenderOptio
   // bands, which stay in its core's caches, in one stretch of the image.
   // Every pixel is computed by the same code whichever thread takes its
   // tile, so the image does not depend on the thread count or the order.
+  // The shares start where the last such frame's workers met
+  // (tile_balance.hpp): the options that move work around the image are
+  // part of the key, the camera is not (a moving view changes little from
+  // one frame to the next, and the help at a frame's end makes up the rest).
+  const uint64_t balance_key = uint64_t(isa) | uint64_t(accel) << 4 | uint64_t(settings.method) << 8 |
+                               uint64_t(settings.shading) << 12 | uint64_t(settings.shadows) << 16 |
+                               uint64_t(last) << 20 | uint64_t(tiles_x) << 32;
   std::optional<detail::Shares> shares;
-  std::vector<uint64_t> shadow_rays;
+  std::vector<uint64_t> shadow_rays, rendered;
   try {
-    shares.emplace(tile_count, threads, longest_run, detail::ShareOrder::Towards);
+    const std::vector<uint64_t> home =
+        threads > 1 ? scene.data().tile_balance.shares_for(tile_count, threads, balance_key) : std::vector<uint64_t>{};
+    shares.emplace(tile_count, threads, longest_run, detail::ShareOrder::Towards, home.empty() ? nullptr : home.data());
     shadow_rays.assign(threads, 0);
+    rendered.assign(threads, 0);
   } catch (const std::bad_alloc&) {
     return {StatusCode::OutOfMemory, "render: out of memory for the workers' shares"};
   }
@@ -151,7 +161,7 @@ Status render_stages(const Scene& scene, const Camera& camera, const RenderOptio
     // The occlusion rays, counted locally and written to the shared counts
     // once at the end: threads that write into one cache line slow each
     // other down.
-    uint64_t local = 0;
+    uint64_t local = 0, tiles = 0;
     uint64_t background_first = 0, background_tiles = 0;  // a stretch of one band not yet filled
     auto fill_stretch = [&] {
       if (background_tiles == 0) return;
@@ -167,6 +177,7 @@ Status render_stages(const Scene& scene, const Camera& camera, const RenderOptio
       const detail::TileRect tile{tx * detail::kTileSize, ty * detail::kTileSize,
                                   std::min(frame.width, (tx + 1) * detail::kTileSize),
                                   std::min(frame.height, (ty + 1) * detail::kTileSize)};
+      ++tiles;
       const bool background = render_tile(view, frame, settings, tile, rgb, &local);
       if (!background || !fills) return;
       if (background_tiles != 0 && t == background_first + background_tiles && tx != 0) {
@@ -178,10 +189,18 @@ Status render_stages(const Scene& scene, const Camera& camera, const RenderOptio
     });
     fill_stretch();
     shadow_rays[w] = local;
+    rendered[w] = tiles;
   };
   const auto start = std::chrono::steady_clock::now();
   detail::run_workers(threads, worker);
   const auto stop = std::chrono::steady_clock::now();
+  if (threads > 1) {
+    try {
+      scene.data().tile_balance.remember(tile_count, balance_key, rendered);
+    } catch (const std::bad_alloc&) {
+      // Not remembered: the next frame starts from equal shares.
+    }
+  }
 
   if (stats != nullptr) {
     stats->primary_rays = uint64_t(frame.width) * frame.height;

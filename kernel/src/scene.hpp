@@ -11,6 +11,7 @@
 #include "bvh/huge.hpp"
 #include "memory.hpp"
 #include "shadow/grid.hpp"
+#include "tile_balance.hpp"
 #include "raypack/raypack.hpp"
 
 namespace raypack::detail {
@@ -40,6 +41,9 @@ struct SceneData {
   /// Scene indices (ascending) of the huge spheres (bvh/huge.hpp), which the
   /// BVH's tree, the shadow grids' cells and the box below leave out.
   std::vector<uint32_t> huge;
+  /// Where the last render's workers met (tile_balance.hpp): timing only,
+  /// so kept beside the scene even in const calls.
+  mutable TileBalance tile_balance;
 };
 
 /// Read-only view the ISA kernels get (plain pointers, no allocator types).

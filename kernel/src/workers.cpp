@@ -180,13 +180,16 @@ void run_own_threads(unsigned threads, const std::function<void(unsigned)>& work
 
 }  // namespace
 
-Shares::Shares(uint64_t count, unsigned workers, uint64_t most, ShareOrder order)
+Shares::Shares(uint64_t count, unsigned workers, uint64_t most, ShareOrder order, const uint64_t* sizes)
     : ranges_(new Range[workers]), workers_(workers), most_(std::max<uint64_t>(1, most)), order_(order) {
-  // Shares differ by at most one item, the larger first.
+  uint64_t total = 0;
+  for (unsigned s = 0; sizes != nullptr && s < workers; ++s) total += std::min(sizes[s], count);
+  if (total != count) sizes = nullptr;
+  // Without sizes, shares differ by at most one item, the larger first.
   const uint64_t each = count / workers, extra = count % workers;
   uint64_t begin = 0;
   for (unsigned s = 0; s < workers; ++s) {
-    const uint64_t end = begin + each + (s < extra ? 1 : 0);
+    const uint64_t end = begin + (sizes != nullptr ? sizes[s] : each + (s < extra ? 1 : 0));
     ranges_[s].span.store(begin | (end << 32), std::memory_order_relaxed);
     begin = end;
   }

@@ -57,8 +57,11 @@ enum class ShareOrder {
 class Shares {
  public:
   /// count < 2^32 (a render's tiles, a stream's chunks); workers >= 1; most
-  /// is at least 1 (0 counts as 1). Throws std::bad_alloc.
-  Shares(uint64_t count, unsigned workers, uint64_t most = 1, ShareOrder order = ShareOrder::Forward);
+  /// is at least 1 (0 counts as 1). Shares differ by at most one item, or
+  /// have the sizes sizes[0, workers) where those are given and add up to
+  /// count. Throws std::bad_alloc.
+  Shares(uint64_t count, unsigned workers, uint64_t most = 1, ShareOrder order = ShareOrder::Forward,
+         const uint64_t* sizes = nullptr);
   /// Worker w's part: calls work(i) for each item it gets.
   template <class Work>
   void run(unsigned w, Work&& work) {
