@@ -7,6 +7,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstring>
@@ -14,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "raypack/profile.hpp"
 #include "scene.hpp"
 #include "test_support.hpp"
 #include "tile_balance.hpp"
@@ -222,21 +225,74 @@ TEST(TileBalance, GivesTheLastFrameOfTheSameShapeOnly) {
   EXPECT_TRUE(balance.shares_for(101, 2, 7).empty()) << "another tile count";
   EXPECT_TRUE(balance.shares_for(100, 3, 7).empty()) << "other workers";
   EXPECT_TRUE(balance.shares_for(100, 2, 8).empty()) << "other options";
+  // Other shapes in between (the profile's cuts, one after another) do not
+  // push out the first.
+  for (uint64_t key = 8; key < 16; ++key) balance.remember(100, key, {50, 50});
+  EXPECT_THAT(balance.shares_for(100, 2, 7), ::testing::ElementsAre(30, 70));
   balance.remember(100, 7, {0, 100});  // worker 0 never came
   EXPECT_TRUE(balance.shares_for(100, 2, 7).empty()) << "a worker with no tiles";
 }
 
+TEST(TileBalance, KeysOfDifferentOptionsDiffer) {
+  std::vector<uint64_t> keys;
+  for (Isa isa : {Isa::Scalar, Isa::Avx2, Isa::Avx512})
+    for (Accel accel : {Accel::Brute, Accel::Bvh})
+      for (Method m : {Method::Naive, Method::Geometric, Method::Stable, Method::Precise})
+        for (Shading sh : {Shading::Lambert, Shading::Facing})
+          for (bool shadows : {false, true})
+            for (int cut = 0; cut < kRenderStageCount; ++cut)
+              for (uint32_t tiles_x : {1u, 64u, 65u, 1u << 24})
+                keys.push_back(detail::tile_balance_key(isa, accel, m, sh, shadows, cut, tiles_x));
+  std::sort(keys.begin(), keys.end());
+  EXPECT_EQ(std::adjacent_find(keys.begin(), keys.end()), keys.end()) << "two option sets share a key";
+}
+
+TEST(Shares, SizesLargerThanTheCountGiveEvenShares) {
+  // {11, 0} and {max, 1} do not add up to 10 without going past it.
+  for (const std::array<uint64_t, 2>& sizes : {std::array<uint64_t, 2>{11, 0}, std::array<uint64_t, 2>{~uint64_t(0), 11}}) {
+    detail::Shares shares(10, 2, 1, detail::ShareOrder::Forward, sizes.data());
+    std::vector<uint64_t> got;
+    shares.run(1, [&](uint64_t i) { got.push_back(i); });
+    EXPECT_THAT(got, ::testing::ElementsAre(5, 6, 7, 8, 9, 4, 3, 2, 1, 0)) << sizes[0] << ", " << sizes[1];
+  }
+}
+
+/// The keys a default render of the fixture's view can have (tile_balance.hpp):
+/// Auto picks brute force or the BVH.
+std::vector<uint64_t> default_render_keys(uint32_t tiles_x) {
+  Isa isa = Isa::Auto;
+  EXPECT_TRUE(resolve_isa(Isa::Auto, &isa).ok());
+  std::vector<uint64_t> keys;
+  for (Accel accel : {Accel::Brute, Accel::Bvh})
+    keys.push_back(detail::tile_balance_key(isa, accel, Method::Stable, Shading::Lambert, true,
+                                            int(RenderStage::Store), tiles_x));
+  return keys;
+}
+
 TEST_F(WorkerPool, ARenderRemembersWhereItsWorkersMet) {
   // After a two-thread frame the scene holds the tiles each worker
-  // rendered, adding up to the frame's tiles; the next frames start their
-  // shares there and still give the one-thread image.
+  // rendered, adding up to the frame's tiles.
   ASSERT_TRUE(same_as_one_thread(2));
-  uint64_t tiles = 0;
-  const std::vector<uint64_t> rendered = scene_.data().tile_balance.last(&tiles);
-  EXPECT_EQ(tiles, uint64_t((camera_.width + 15) / 16) * ((camera_.height + 15) / 16));
-  ASSERT_EQ(rendered.size(), 2u);
+  const uint32_t tiles_x = (camera_.width + 15) / 16;
+  const uint64_t tiles = uint64_t(tiles_x) * ((camera_.height + 15) / 16);
+  std::vector<uint64_t> rendered;
+  for (uint64_t key : default_render_keys(tiles_x))
+    if (rendered.empty()) rendered = scene_.data().tile_balance.last(tiles, key);
+  ASSERT_EQ(rendered.size(), 2u) << "nothing remembered under the render's key";
   EXPECT_EQ(rendered[0] + rendered[1], tiles);
-  for (int frame = 0; frame < 5; ++frame) EXPECT_TRUE(same_as_one_thread(2)) << "frame " << frame;
+}
+
+TEST_F(WorkerPool, LopsidedRememberedSharesGiveTheSameImage) {
+  // Shares that start anywhere (one tile, all but one, a boundary in the
+  // middle of a band) still give the one-thread image, on 2 and 3 threads.
+  const uint32_t tiles_x = (camera_.width + 15) / 16;
+  const uint64_t tiles = uint64_t(tiles_x) * ((camera_.height + 15) / 16);
+  const std::vector<std::vector<uint64_t>> seeds = {
+      {1, tiles - 1}, {tiles - 1, 1}, {tiles_x + 3, tiles - tiles_x - 3}, {1, 1, tiles - 2}, {tiles - 2, 1, 1}};
+  for (const std::vector<uint64_t>& seed : seeds) {
+    for (uint64_t key : default_render_keys(tiles_x)) scene_.data().tile_balance.remember(tiles, key, seed);
+    EXPECT_TRUE(same_as_one_thread(unsigned(seed.size()))) << seed.size() << " shares from " << seed[0];
+  }
 }
 
 TEST(Shares, EveryItemOnceWhicheverWorkersComeAndWhenever) {

@@ -130,13 +130,9 @@ Status render_stages(const Scene& scene, const Camera& camera, const RenderOptio
   // bands, which stay in its core's caches, in one stretch of the image.
   // Every pixel is computed by the same code whichever thread takes its
   // tile, so the image does not depend on the thread count or the order.
-  // The shares start where the last such frame's workers met
-  // (tile_balance.hpp): the options that move work around the image are
-  // part of the key, the camera is not (a moving view changes little from
-  // one frame to the next, and the help at a frame's end makes up the rest).
-  const uint64_t balance_key = uint64_t(isa) | uint64_t(accel) << 4 | uint64_t(settings.method) << 8 |
-                               uint64_t(settings.shading) << 12 | uint64_t(settings.shadows) << 16 |
-                               uint64_t(last) << 20 | uint64_t(tiles_x) << 32;
+  // The shares start where the last such frame's workers met (tile_balance.hpp).
+  const uint64_t balance_key =
+      detail::tile_balance_key(isa, accel, settings.method, settings.shading, settings.shadows, int(last), tiles_x);
   std::optional<detail::Shares> shares;
   std::vector<uint64_t> shadow_rays, rendered;
   try {
@@ -194,13 +190,7 @@ Status render_stages(const Scene& scene, const Camera& camera, const RenderOptio
   const auto start = std::chrono::steady_clock::now();
   detail::run_workers(threads, worker);
   const auto stop = std::chrono::steady_clock::now();
-  if (threads > 1) {
-    try {
-      scene.data().tile_balance.remember(tile_count, balance_key, rendered);
-    } catch (const std::bad_alloc&) {
-      // Not remembered: the next frame starts from equal shares.
-    }
-  }
+  if (threads > 1) scene.data().tile_balance.remember(tile_count, balance_key, rendered);
 
   if (stats != nullptr) {
     stats->primary_rays = uint64_t(frame.width) * frame.height;

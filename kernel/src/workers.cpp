@@ -182,8 +182,13 @@ void run_own_threads(unsigned threads, const std::function<void(unsigned)>& work
 
 Shares::Shares(uint64_t count, unsigned workers, uint64_t most, ShareOrder order, const uint64_t* sizes)
     : ranges_(new Range[workers]), workers_(workers), most_(std::max<uint64_t>(1, most)), order_(order) {
+  // Sizes are taken only when they add up to count exactly (none larger
+  // than what is left, so the sum cannot wrap).
   uint64_t total = 0;
-  for (unsigned s = 0; sizes != nullptr && s < workers; ++s) total += std::min(sizes[s], count);
+  for (unsigned s = 0; sizes != nullptr && s < workers; ++s) {
+    if (sizes[s] > count - total) sizes = nullptr;
+    else total += sizes[s];
+  }
   if (total != count) sizes = nullptr;
   // Without sizes, shares differ by at most one item, the larger first.
   const uint64_t each = count / workers, extra = count % workers;
