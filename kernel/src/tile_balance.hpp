@@ -46,17 +46,15 @@ class TileBalance {
   std::vector<uint64_t> shares_for(uint64_t tile_count, unsigned workers, uint64_t key) const {
     const std::unique_lock<std::mutex> lock(m_, std::try_to_lock);
     if (!lock.owns_lock()) return {};
-    for (const Entry& e : entries_) {
-      if (e.tile_count != tile_count || e.key != key || e.rendered.size() != workers) continue;
-      for (uint64_t n : e.rendered)
-        if (n == 0) return {};
-      try {
-        return e.rendered;
-      } catch (const std::bad_alloc&) {
-        return {};
-      }
+    const Entry* e = find(entries_, tile_count, key);
+    if (e == nullptr || e->rendered.size() != workers) return {};
+    for (uint64_t n : e->rendered)
+      if (n == 0) return {};
+    try {
+      return e->rendered;
+    } catch (const std::bad_alloc&) {
+      return {};
     }
-    return {};
   }
 
   /// What a frame's workers rendered (rendered[w]: worker w's tiles, adding
@@ -65,24 +63,22 @@ class TileBalance {
   void remember(uint64_t tile_count, uint64_t key, const std::vector<uint64_t>& rendered) {
     const std::unique_lock<std::mutex> lock(m_, std::try_to_lock);
     if (!lock.owns_lock()) return;
-    Entry* slot = &entries_[next_];
-    for (Entry& e : entries_)
-      if (e.tile_count == tile_count && e.key == key) slot = &e;
+    Entry* const known = find(entries_, tile_count, key);
+    Entry* const slot = known != nullptr ? known : &entries_[next_];
     try {
       slot->rendered = rendered;  // first: if the copy throws, the entry keeps its old shape
     } catch (const std::bad_alloc&) {
       return;
     }
-    if (slot == &entries_[next_]) next_ = (next_ + 1) % entries_.size();
+    if (known == nullptr) next_ = (next_ + 1) % entries_.size();
     slot->tile_count = tile_count, slot->key = key;
   }
 
   /// The last frame of this tile count and key remembered (for tests).
   std::vector<uint64_t> last(uint64_t tile_count, uint64_t key) const {
     const std::lock_guard<std::mutex> lock(m_);
-    for (const Entry& e : entries_)
-      if (e.tile_count == tile_count && e.key == key) return e.rendered;
-    return {};
+    const Entry* e = find(entries_, tile_count, key);
+    return e != nullptr ? e->rendered : std::vector<uint64_t>{};
   }
 
  private:
@@ -90,6 +86,13 @@ class TileBalance {
     uint64_t tile_count = 0, key = 0;
     std::vector<uint64_t> rendered;
   };
+  /// The entry of this shape in `entries` (entries_, const or not), or null (m_ held).
+  template <class Entries>
+  static auto find(Entries& entries, uint64_t tile_count, uint64_t key) -> decltype(&entries[0]) {
+    for (auto& e : entries)
+      if (e.tile_count == tile_count && e.key == key) return &e;
+    return nullptr;
+  }
   mutable std::mutex m_;
   /// Shapes remembered at once: the profile renders its stages' cuts in
   /// turn, one shape each.
